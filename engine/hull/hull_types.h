@@ -1,0 +1,54 @@
+#pragma once
+// What every hull load model and the rigid-body integrator share: the 12-component rigid-body state
+// and the loads on the body. Conventions (DESIGN.md §2 Hull): global frame z up, z = 0 at the mean
+// free surface; body frame at the CG; Euler angles θ = (roll γ, pitch α, yaw β), see core/rotations.h.
+#include "engine/core/types.h"
+#include "engine/environment/fluid_field.h"
+
+namespace fps::engine {
+
+struct RigidBodyState {
+  Vec3 position = Vec3::Zero();  // x_G, CG in the global frame [m]
+  Vec3 euler = Vec3::Zero();     // θ = (γ, α, β) [rad]
+  Vec3 velocity = Vec3::Zero();  // v = dx_G/dt, global frame [m/s]
+  Vec3 omega = Vec3::Zero();     // ω, angular velocity in BODY components [rad/s]
+};
+
+// Loads on the body. force and moment are global components, the moment about the CG. Loads
+// proportional to the body's acceleration are not in force/moment but in added_mass (global
+// components, about the CG, acting on [a_G; ω̇_global]): the total load is
+//   [force; moment] - added_mass [a_G; ω̇_global],
+// which the rigid-body equations move to their left-hand side (paper eq. 10).
+struct HullLoads {
+  Vec3 force = Vec3::Zero();
+  Vec3 moment = Vec3::Zero();
+  Mat6 added_mass = Mat6::Zero();
+
+  void Clear() {
+    force.setZero();
+    moment.setZero();
+    added_mass.setZero();
+  }
+};
+
+// Time and ramp factors at which loads are evaluated. FieldScale multiplies waves and current as for
+// the lines; wind multiplies the wind loads. Hydrostatics and gravity are never ramped.
+struct LoadContext {
+  double t_s = 0.0;
+  FieldScale scale;
+  double wind = 1.0;
+};
+
+// A contributor to the hull's loads (Morison members, hydrostatics, radiation, excitation, drift,
+// wind...). Add() ADDS its loads into out (never clears it) and may be called many times per step
+// (RK4 stages, Newton iterations) at trial states; AcceptStep() is called once per accepted hull step
+// with the accepted state, for models with memory (radiation convolution). Implementations allocate
+// nothing in Add/AcceptStep (work arrays are sized at construction). Not thread-safe per instance.
+class HullLoadModel {
+ public:
+  virtual ~HullLoadModel() = default;
+  virtual void Add(const RigidBodyState& s, const LoadContext& ctx, HullLoads& out) = 0;
+  virtual void AcceptStep(const RigidBodyState& /*s*/, double /*t_s*/) {}
+};
+
+}  // namespace fps::engine
