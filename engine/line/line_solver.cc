@@ -10,7 +10,7 @@
 
 namespace fps::engine {
 
-LineSolver::LineSolver(const LineModel& model, const FluidField* fluid, const TopMotion* top,
+LineSolver::LineSolver(const LineModel& model, const FluidField* fluid, const TopMotionSource* top,
                        LoadSchedule schedule)
     : model_(model), fluid_(fluid), top_(top), schedule_(schedule) {
   const int nn = model_.num_nodes();
@@ -23,6 +23,14 @@ LineSolver::LineSolver(const LineModel& model, const FluidField* fluid, const To
   lu_.Reserve(num_free_);
   for (auto* vec : {&work_d_, &work_v_, &work_a_, &work_i_, &work_g_, &work_r_})
     vec->setZero(3 * num_free_);
+}
+
+void LineSolver::EnableTopCoupling(TangentMode mode) {
+  top_coupled_ = true;
+  tangent_mode_ = mode;
+  J_.Resize(num_free_ + 1);
+  lu_.Reserve(num_free_ + 1);
+  ldlt_.Reserve(num_free_ + 1);
 }
 
 void LineSolver::SetPositions(const std::vector<Vec3>& x) {
@@ -53,8 +61,9 @@ void LineSolver::PrepareStep(double t_new, const double* d_last, const double* v
     x_[i + 1] = Eigen::Map<const Vec3>(d_last + 3 * i);
     v_[i + 1] = Eigen::Map<const Vec3>(v_last + 3 * i);
   }
+  x_.back() = top_x_;
   UpdateFluid(t_new);
-  top_->Evaluate(t_new, &top_x_, &top_v_, &top_a_);
+  if (!top_coupled_) top_->Evaluate(t_new, &top_x_, &top_v_, &top_a_);
 }
 
 bool LineSolver::Evaluate(const double* d, const double* v, const double* abar, double* inertia,
@@ -76,6 +85,7 @@ bool LineSolver::Evaluate(const double* d, const double* v, const double* abar, 
     in_[j].setZero();
   }
   if (w != nullptr) J_.SetZero();
+  const int nb = J_.size();
 
   double max_tension = 0.0;
   TrussResult res;
@@ -91,9 +101,10 @@ bool LineSolver::Evaluate(const double* d, const double* v, const double* abar, 
     tension_[e] = res.tension;
     max_tension = std::max(max_tension, std::abs(res.tension));
     if (w != nullptr) {
-      // Free block b = node - 1, valid for 0 <= b < num_free_.
+      // Block b = node - 1, valid for 0 <= b < nb (nb = num_free_, or num_free_ + 1 with the top
+      // node as the last block in coupled mode).
       const int bi = e - 1, bj = e;
-      const bool fi = bi >= 0, fj = bj < num_free_;
+      const bool fi = bi >= 0, fj = bj < nb;
       if (fi) J_.diag[bi] += tan.k[0][0];
       if (fj) J_.diag[bj] += tan.k[1][1];
       if (fi && fj) {
@@ -109,7 +120,7 @@ bool LineSolver::Evaluate(const double* d, const double* v, const double* abar, 
       kt.setZero();
       EvaluateSeabedNode(model_.seabed, model_.node_contact_m2[j], x_[j], v_[j], &g_[j], w,
                          w != nullptr ? &kt : nullptr);
-      if (w != nullptr && j >= 1 && j <= num_free_) J_.diag[j - 1] += kt;
+      if (w != nullptr && j >= 1 && j - 1 < nb) J_.diag[j - 1] += kt;
     }
   }
   for (int i = 0; i < num_free_; ++i) {
@@ -120,7 +131,21 @@ bool LineSolver::Evaluate(const double* d, const double* v, const double* abar, 
   // weightless lines (a taut string), never below 1 N.
   reference_force_ = std::max({max_node_weight_, 1e-3 * max_tension, 1.0});
   if (w == nullptr) return true;
-  return lu_.Factorize(J_);
+  switch (tangent_mode_) {
+    case TangentMode::kLu: return lu_.Factorize(J_);
+    case TangentMode::kSymmetricLdlt: SymmetrizeTangent(); return ldlt_.Factorize(J_);
+    case TangentMode::kSymmetricAssembleOnly: SymmetrizeTangent(); return true;
+  }
+  return false;
+}
+
+void LineSolver::SymmetrizeTangent() {
+  // (J + J^T)/2 blockwise: diagonal blocks symmetrised, A(i+1,i) and A(i,i+1)^T averaged.
+  for (auto& d : J_.diag) d = 0.5 * (d + d.transpose()).eval();
+  for (std::size_t i = 0; i < J_.lower.size(); ++i) {
+    J_.lower[i] = 0.5 * (J_.lower[i] + J_.upper[i].transpose());
+    J_.upper[i] = J_.lower[i].transpose();
+  }
 }
 
 void LineSolver::AcceptStep() {

@@ -31,7 +31,7 @@ struct LineStaticsResult {
 
 class LineSolver final : public NewmarkSystem {
  public:
-  LineSolver(const LineModel& model, const FluidField* fluid, const TopMotion* top,
+  LineSolver(const LineModel& model, const FluidField* fluid, const TopMotionSource* top,
              LoadSchedule schedule);
 
   // Places the nodes (anchor first, top last); velocities zero.
@@ -63,13 +63,41 @@ class LineSolver final : public NewmarkSystem {
   void PrepareStep(double t_new, const double* d_last, const double* v_last) override;
   bool Evaluate(const double* d, const double* v, const double* abar, double* inertia,
                 double* force, const TangentWeights* w) override;
-  void Solve(double* rhs) override { lu_.Solve(rhs); }
+  void Solve(double* rhs) override {
+    if (tangent_mode_ == TangentMode::kSymmetricLdlt)
+      ldlt_.Solve(rhs);
+    else
+      lu_.Solve(rhs);
+  }
   double ReferenceForce() const override { return reference_force_; }
   void AcceptStep() override;
 
   // The last assembled tangent and its factorisation (for tests and diagnostics).
   const BlockTridiagonalMatrix<3>& tangent() const { return J_; }
   const BlockTridiagonalLu<3>& factorization() const { return lu_; }
+
+  // --- Strong coupling (coupling/coupled_system.h) ---
+  // How the tangent is factorised after assembly. kLu: the exact (nonsymmetric) tangent, block LU.
+  // kSymmetricLdlt: the symmetric part (J + J^T)/2, block LDL^T. kSymmetricAssembleOnly: the
+  // symmetric part, not factorised (a global sparse solver reads the blocks).
+  enum class TangentMode { kLu, kSymmetricLdlt, kSymmetricAssembleOnly };
+  // Coupled mode: the tangent gains the top node as its last block row/column (blocks 0..n_free-1
+  // are the free nodes, block n_free the top), so the factorisation's last pivot is the Schur
+  // complement of the line onto its top node and the forward sweep condenses a right-hand side.
+  // The top's kinematics are then set by SetTopKinematics before every Evaluate, not by the
+  // TopMotionSource (which may be null).
+  void EnableTopCoupling(TangentMode mode);
+  bool top_coupled() const { return top_coupled_; }
+  void SetTopKinematics(const Vec3& x, const Vec3& v, const Vec3& a) {
+    top_x_ = x;
+    top_v_ = v;
+    top_a_ = a;
+  }
+  // Inertia and G at the top node from the last Evaluate (their sum is the support's reaction).
+  const Vec3& top_inertia() const { return in_.back(); }
+  const Vec3& top_g() const { return g_.back(); }
+  const BlockTridiagonalLdlt<3>& ldlt() const { return ldlt_; }
+  TangentMode tangent_mode() const { return tangent_mode_; }
 
   // Free-node DOF vector from the current state (for the integrator).
   Eigen::VectorXd FreeDofs(const std::vector<Vec3>& nodal) const;
@@ -80,9 +108,11 @@ class LineSolver final : public NewmarkSystem {
   FieldScale ScaleAt(double t_s) const;
 
  private:
+  void SymmetrizeTangent();
+
   LineModel model_;
   const FluidField* fluid_;
-  const TopMotion* top_;
+  const TopMotionSource* top_;
   LoadSchedule schedule_;
   int num_free_ = 0;
   double max_node_weight_ = 0.0;
@@ -95,6 +125,9 @@ class LineSolver final : public NewmarkSystem {
   bool allow_compression_ = false;  // statics iterations only; see SolveStatics
   BlockTridiagonalMatrix<3> J_;
   BlockTridiagonalLu<3> lu_;
+  BlockTridiagonalLdlt<3> ldlt_;
+  bool top_coupled_ = false;
+  TangentMode tangent_mode_ = TangentMode::kLu;
   NewmarkIntegrator integrator_;
   Eigen::VectorXd work_d_, work_v_, work_a_, work_i_, work_g_, work_r_;
 };

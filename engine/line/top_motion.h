@@ -10,13 +10,22 @@
 
 namespace fps::engine {
 
-class TopMotion {
+// Anything that prescribes a line's top: a user's motion (TopMotion) or the hull in weak coupling
+// (coupling/fairlead_motion.h).
+class TopMotionSource {
+ public:
+  virtual ~TopMotionSource() = default;
+  // Position, velocity and acceleration of the top at time t.
+  virtual void Evaluate(double t_s, Vec3* x, Vec3* v, Vec3* a) const = 0;
+};
+
+class TopMotion final : public TopMotionSource {
  public:
   TopMotion() = default;
   TopMotion(const TopMotionSpec& spec, const Vec3& mean_top, double ramp_s);
 
   // Position, velocity and acceleration of the top at time t.
-  void Evaluate(double t_s, Vec3* x, Vec3* v, Vec3* a) const;
+  void Evaluate(double t_s, Vec3* x, Vec3* v, Vec3* a) const override;
   const Vec3& mean() const { return mean_; }
 
  private:

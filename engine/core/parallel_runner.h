@@ -1,0 +1,45 @@
+#pragma once
+// The seam between the numerics (engine/, no TBB) and the runtime (tasks/): a coupled step calls
+// ForEach over its lines; the serial runner loops, the oneTBB runner (tasks/graph/graph_runner.h)
+// triggers a flow graph with one node per index, built once per run. Every body writes only its own
+// index's slots, and reductions are done by the caller afterwards in index order, so results are
+// identical for every runner and thread count.
+#include <type_traits>
+#include <utility>
+
+namespace fps::engine {
+
+// A non-owning reference to a callable `void(int)`: no allocation, valid while the callable lives.
+class IndexFunctionRef {
+ public:
+  template <class F, class = std::enable_if_t<!std::is_same_v<std::decay_t<F>, IndexFunctionRef>>>
+  IndexFunctionRef(F&& f)  // NOLINT(google-explicit-constructor): used like std::function
+      : object_(const_cast<void*>(static_cast<const void*>(&f))),
+        call_([](void* o, int i) { (*static_cast<std::remove_reference_t<F>*>(o))(i); }) {}
+  void operator()(int i) const { call_(object_, i); }
+
+ private:
+  void* object_;
+  void (*call_)(void*, int);
+};
+
+class ParallelRunner {
+ public:
+  virtual ~ParallelRunner() = default;
+  // Calls body(i) for every i in [0, n), in any order and possibly concurrently; returns when all
+  // have finished. n never exceeds the size the runner was built for (see the implementations).
+  virtual void ForEach(int n, IndexFunctionRef body) = 0;
+  // Threads the runner may use (1 for the serial runner).
+  virtual int threads() const = 0;
+};
+
+// The reference schedule: index order on the calling thread.
+class SerialRunner final : public ParallelRunner {
+ public:
+  void ForEach(int n, IndexFunctionRef body) override {
+    for (int i = 0; i < n; ++i) body(i);
+  }
+  int threads() const override { return 1; }
+};
+
+}  // namespace fps::engine

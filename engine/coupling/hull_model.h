@@ -1,0 +1,36 @@
+#pragma once
+// The hull as both couplings see it: rigid-body properties plus an ordered list of load models
+// (gravity, hydrostatics, Morison members, radiation, excitation, drift, wind...). Loads are summed in
+// list order, so every schedule gets the same bits.
+#include <memory>
+#include <vector>
+
+#include "engine/hull/hull_types.h"
+#include "engine/hull/rigid_body.h"
+
+namespace fps::engine {
+
+class HullModel {
+ public:
+  explicit HullModel(const RigidBodyProperties& props) : props_(props) {}
+
+  void AddModel(std::unique_ptr<HullLoadModel> m) { models_.push_back(std::move(m)); }
+  int num_models() const { return static_cast<int>(models_.size()); }
+
+  // Clears out, then adds every model's loads at state s.
+  void Loads(const RigidBodyState& s, const LoadContext& ctx, HullLoads* out) {
+    out->Clear();
+    for (auto& m : models_) m->Add(s, ctx, *out);
+  }
+  void AcceptStep(const RigidBodyState& s, double t_s) {
+    for (auto& m : models_) m->AcceptStep(s, t_s);
+  }
+  const RigidBodyProperties& properties() const { return props_; }
+  RigidBodyProperties& mutable_properties() { return props_; }
+
+ private:
+  RigidBodyProperties props_;
+  std::vector<std::unique_ptr<HullLoadModel>> models_;
+};
+
+}  // namespace fps::engine

@@ -1,0 +1,349 @@
+#include "engine/coupling/strong_coupling.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "engine/core/error.h"
+#include "engine/core/ramp.h"
+
+namespace fps::engine {
+
+namespace {
+using Clock = std::chrono::steady_clock;
+double Seconds(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double>(b - a).count(); }
+}  // namespace
+
+const char* ToString(StcSolver s) { return s == StcSolver::kGlobal ? "global" : "condensed"; }
+
+StrongCoupling::StrongCoupling(std::vector<LineSolver*> lines, std::vector<Vec3> fairleads_body,
+                               HullModel* hull, LoadSchedule schedule, StcOptions options,
+                               ParallelRunner* runner)
+    : lines_(std::move(lines)),
+      fairleads_(std::move(fairleads_body)),
+      hull_(hull),
+      schedule_(schedule),
+      options_(options),
+      runner_(runner) {
+  FPS_DEMAND(lines_.size() == fairleads_.size(), lines_.size() << " lines, " << fairleads_.size() << " fairleads");
+  FPS_DEMAND(options_.symmetric || options_.solver == StcSolver::kCondensed,
+             "the global Cholesky solver needs the symmetric tangent");
+  const auto mode = !options_.symmetric ? LineSolver::TangentMode::kLu
+                    : options_.solver == StcSolver::kCondensed ? LineSolver::TangentMode::kSymmetricLdlt
+                                                               : LineSolver::TangentMode::kSymmetricAssembleOnly;
+  const int n = num_lines();
+  int off = 0;
+  for (int i = 0; i < n; ++i) {
+    lines_[i]->EnableTopCoupling(mode);
+    offset_.push_back(off);
+    off += lines_[i]->num_dofs();
+    ext_.emplace_back(Eigen::VectorXd::Zero(lines_[i]->num_dofs() + 3));
+  }
+  hull_offset_ = off;
+  num_dofs_ = off + 6;
+  top_in_.assign(n, Vec3::Zero());
+  top_g_.assign(n, Vec3::Zero());
+  T_.assign(n, Eigen::Matrix<double, 3, 6>::Zero());
+  S_.assign(n, Mat6::Zero());
+  g_.assign(n, Vec6::Zero());
+  line_ok_.assign(n, 1);
+  hull_reference_force_ = std::max(1.0, 1e-6 * hull_->properties().mass_kg * 9.81);
+  if (options_.solver == StcSolver::kGlobal) {
+    cholmod_ = std::make_unique<CholmodSolver>();
+    BuildGlobalPattern();
+  }
+}
+
+LoadContext StrongCoupling::ContextAt(double t) const {
+  const double r = Ramp(t, schedule_.ramp_s).r;
+  LoadContext c;
+  c.t_s = t;
+  c.scale = {r, schedule_.ramp_current ? r : 1.0};
+  c.wind = schedule_.ramp_current ? r : 1.0;
+  return c;
+}
+
+Eigen::VectorXd StrongCoupling::InitialDisplacements(const RigidBodyState& s) const {
+  Eigen::VectorXd d(num_dofs_);
+  for (int i = 0; i < num_lines(); ++i)
+    d.segment(offset_[i], lines_[i]->num_dofs()) = lines_[i]->FreeDofs(lines_[i]->positions());
+  d.segment<3>(hull_offset_) = s.position;
+  d.segment<3>(hull_offset_ + 3) = s.euler;
+  return d;
+}
+
+Eigen::VectorXd StrongCoupling::InitialVelocities(const RigidBodyState& s) const {
+  Eigen::VectorXd v(num_dofs_);
+  for (int i = 0; i < num_lines(); ++i)
+    v.segment(offset_[i], lines_[i]->num_dofs()) = lines_[i]->FreeDofs(lines_[i]->velocities());
+  FPS_DEMAND(!NearGimbalLock(s.euler), "initial pitch at the Euler-angle singularity");
+  v.segment<3>(hull_offset_) = s.velocity;
+  v.segment<3>(hull_offset_ + 3) = BodyOmegaToEulerRate(s.euler) * s.omega;
+  return v;
+}
+
+RigidBodyState StrongCoupling::HullState(const Eigen::VectorXd& d, const Eigen::VectorXd& v) const {
+  RigidBodyState s;
+  s.position = d.segment<3>(hull_offset_);
+  s.euler = d.segment<3>(hull_offset_ + 3);
+  s.velocity = v.segment<3>(hull_offset_);
+  s.omega = EulerRateToBodyOmega(s.euler) * Vec3(v.segment<3>(hull_offset_ + 3));
+  return s;
+}
+
+void StrongCoupling::PrepareStep(double t_new, const double* d_last, const double* v_last) {
+  t_ = t_new;
+  static constexpr double kZero6[6] = {0, 0, 0, 0, 0, 0};
+  GeneralizedHull h;
+  h.Set(d_last + hull_offset_, v_last + hull_offset_, kZero6);
+  runner_->ForEach(num_lines(), [&](int i) {
+    const PointMotion p = h.Point(fairleads_[i]);
+    lines_[i]->SetTopKinematics(p.x, p.v, p.a);
+    lines_[i]->PrepareStep(t_new, d_last + offset_[i], v_last + offset_[i]);
+  });
+}
+
+void StrongCoupling::HullForceOnly(const GeneralizedHull& h, const LoadContext& ctx, Vec6* force) {
+  Vec6 inertia;
+  HullParts(h, ctx, &inertia, force);
+}
+
+void StrongCoupling::HullParts(const GeneralizedHull& h, const LoadContext& ctx, Vec6* inertia, Vec6* force) {
+  if (NearGimbalLock(h.theta)) {
+    NumericalFailure f;
+    f.time_s = ctx.t_s;
+    f.norm = h.theta.y() / kDegToRad;
+    f.what = "hull pitch reached the Euler-angle singularity (pitch ±90°), pitch = " +
+             std::to_string(f.norm) + " deg";
+    throw NumericalError(f);
+  }
+  hull_->Loads(h.State(), ctx, &loads_work_);
+  const RigidBodyProperties& P = hull_->properties();
+  const Mat6& Am = loads_work_.added_mass;
+  const Mat3 Ig = h.A.transpose() * P.inertia_body_kg_m2 * h.A;
+  const Vec3 w_acc = h.G * h.thetadd;                                  // acceleration part of ω̇_g
+  const Vec3 w_vel = h.A.transpose() * BdotThetadot(h.theta, h.thetad);  // velocity part of ω̇_g
+  const Mat3 Irr = Ig + Am.block<3, 3>(3, 3);
+  inertia->head<3>() = P.mass_kg * h.xdd + Am.block<3, 3>(0, 0) * h.xdd + Am.block<3, 3>(0, 3) * w_acc;
+  inertia->tail<3>() = h.G.transpose() * (Am.block<3, 3>(3, 0) * h.xdd + Irr * w_acc);
+  force->head<3>() = Am.block<3, 3>(0, 3) * w_vel - loads_work_.force;
+  force->tail<3>() =
+      h.G.transpose() * (Irr * w_vel + h.omega_g.cross(Ig * h.omega_g) - loads_work_.moment);
+  for (int i = 0; i < num_lines(); ++i) {
+    *inertia += h.GeneralizedForce(fairleads_[i], top_in_[i]);
+    *force += h.GeneralizedForce(fairleads_[i], top_g_[i]);
+  }
+}
+
+void StrongCoupling::HullTangent(const double* q, const double* qd, const double* qdd,
+                                 const LoadContext& ctx, const TangentWeights& w) {
+  // Generalized mass M_q = [[mI + A_tt, A_tr G], [Gᵀ A_rt, Gᵀ (I_g + A_rr) G]] (at h_, loads_).
+  const RigidBodyProperties& P = hull_->properties();
+  const Mat6& Am = loads_.added_mass;
+  const Mat3 Ig = h_.A.transpose() * P.inertia_body_kg_m2 * h_.A;
+  Mat6 Mq;
+  Mq.block<3, 3>(0, 0) = P.mass_kg * Mat3::Identity() + Am.block<3, 3>(0, 0);
+  Mq.block<3, 3>(0, 3) = Am.block<3, 3>(0, 3) * h_.G;
+  Mq.block<3, 3>(3, 0) = h_.G.transpose() * Am.block<3, 3>(3, 0);
+  Mq.block<3, 3>(3, 3) = h_.G.transpose() * (Ig + Am.block<3, 3>(3, 3)) * h_.G;
+  K_hh_ = w.mass * Mq;
+  if (w.force_x > 0.0) {
+    // Column j: w_x (∂f/∂q_j + c ∂f/∂q̇_j), c = w_v / w_x = γ/(βΔt): Newmark moves q̇ with q.
+    const double c = w.force_v / w.force_x;
+    double qp[6], qdp[6];
+    GeneralizedHull hp;
+    Vec6 fp, fm;
+    for (int j = 0; j < 6; ++j) {
+      const double step = j < 3 ? options_.fd_step_m : options_.fd_step_rad;
+      for (int sgn = 0; sgn < 2; ++sgn) {
+        std::copy(q, q + 6, qp);
+        std::copy(qd, qd + 6, qdp);
+        const double s = sgn == 0 ? step : -step;
+        qp[j] += s;
+        qdp[j] += c * s;
+        hp.Set(qp, qdp, qdd);
+        HullForceOnly(hp, ctx, sgn == 0 ? &fp : &fm);
+      }
+      K_hh_.col(j) += w.force_x * (fp - fm) / (2.0 * step);
+    }
+  }
+  if (options_.symmetric) K_hh_ = (0.5 * (K_hh_ + K_hh_.transpose())).eval();
+}
+
+bool StrongCoupling::Evaluate(const double* d, const double* v, const double* abar, double* inertia,
+                              double* force, const TangentWeights* w) {
+  const auto t0 = Clock::now();
+  ++timings_.evaluations;
+  const double* q = d + hull_offset_;
+  h_.Set(q, v + hull_offset_, abar + hull_offset_);
+  const bool condensed = options_.solver == StcSolver::kCondensed;
+  runner_->ForEach(num_lines(), [&](int i) {
+    LineSolver& L = *lines_[i];
+    const PointMotion p = h_.Point(fairleads_[i]);
+    L.SetTopKinematics(p.x, p.v, p.a);
+    const int o = offset_[i];
+    line_ok_[i] = L.Evaluate(d + o, v + o, abar + o, inertia + o, force + o, w) ? 1 : 0;
+    if (w != nullptr && line_ok_[i]) {
+      T_[i] = h_.PointJacobian(fairleads_[i]);
+      if (condensed) {
+        const Mat3& S = L.tangent_mode() == LineSolver::TangentMode::kLu ? L.factorization().LastPivot()
+                                                                          : L.ldlt().LastPivot();
+        S_[i] = T_[i].transpose() * S * T_[i];
+      }
+    }
+  });
+  const auto t1 = Clock::now();
+  timings_.line_evaluate += Seconds(t0, t1);
+  bool ok = true;
+  for (int i = 0; i < num_lines(); ++i) {
+    top_in_[i] = lines_[i]->top_inertia();
+    top_g_[i] = lines_[i]->top_g();
+    ok = ok && line_ok_[i];
+  }
+  if (!ok) return false;
+
+  const LoadContext ctx = ContextAt(t_);
+  Vec6 hi, hf;
+  HullParts(h_, ctx, &hi, &hf);
+  loads_ = loads_work_;
+  Eigen::Map<Vec6>(inertia + hull_offset_) = hi;
+  Eigen::Map<Vec6>(force + hull_offset_) = hf;
+  line_force_.setZero();
+  line_moment_.setZero();
+  for (int i = 0; i < num_lines(); ++i) {
+    const Vec3 F = -(top_in_[i] + top_g_[i]);
+    line_force_ += F;
+    line_moment_ += (h_.A.transpose() * fairleads_[i]).cross(F);
+  }
+  if (w == nullptr) {
+    timings_.hull += Seconds(t1, Clock::now());
+    return true;
+  }
+  ++timings_.tangents;
+  HullTangent(q, v + hull_offset_, abar + hull_offset_, ctx, *w);
+  const auto t2 = Clock::now();
+  timings_.hull += Seconds(t1, t2);
+  bool factored = true;
+  if (condensed) {
+    K_red_ = K_hh_;
+    for (int i = 0; i < num_lines(); ++i) K_red_ += S_[i];
+    const auto t3 = Clock::now();
+    timings_.reduction += Seconds(t2, t3);
+    red_lu_.compute(K_red_);
+    factored = K_red_.allFinite() && red_lu_.rcond() > 1e3 * std::numeric_limits<double>::epsilon();
+    timings_.factorize += Seconds(t3, Clock::now());
+  } else {
+    FillGlobal();
+    const auto t3 = Clock::now();
+    timings_.reduction += Seconds(t2, t3);
+    factored = cholmod_->Factorize();
+    timings_.factorize += Seconds(t3, Clock::now());
+  }
+  return factored;
+}
+
+void StrongCoupling::Solve(double* rhs) {
+  const auto t0 = Clock::now();
+  ++timings_.solves;
+  if (options_.solver == StcSolver::kGlobal) {
+    cholmod_->Solve(rhs);
+    timings_.solve += Seconds(t0, Clock::now());
+    return;
+  }
+  // Forward sweeps with the top block of the right-hand side zero: the last block becomes
+  // g = -K_fI K_II⁻¹ b_I, and the hull equation gains Tᵀ g (see the header).
+  runner_->ForEach(num_lines(), [&](int i) {
+    LineSolver& L = *lines_[i];
+    Eigen::VectorXd& e = ext_[i];
+    const int n = L.num_dofs();
+    e.head(n) = Eigen::Map<const Eigen::VectorXd>(rhs + offset_[i], n);
+    e.tail<3>().setZero();
+    if (L.tangent_mode() == LineSolver::TangentMode::kLu)
+      L.factorization().ForwardSubstitute(e.data());
+    else
+      L.ldlt().ForwardSubstitute(e.data());
+    g_[i] = T_[i].transpose() * e.tail<3>();
+  });
+  Vec6 b = Eigen::Map<const Vec6>(rhs + hull_offset_);
+  for (int i = 0; i < num_lines(); ++i) b += g_[i];
+  const Vec6 dq = red_lu_.solve(b);
+  Eigen::Map<Vec6>(rhs + hull_offset_) = dq;
+  runner_->ForEach(num_lines(), [&](int i) {
+    LineSolver& L = *lines_[i];
+    Eigen::VectorXd& e = ext_[i];
+    const int n = L.num_dofs();
+    e.tail<3>() = T_[i] * dq;
+    if (L.tangent_mode() == LineSolver::TangentMode::kLu)
+      L.factorization().BackSubstituteFromLast(e.data());
+    else
+      L.ldlt().BackSubstituteFromLast(e.data());
+    Eigen::Map<Eigen::VectorXd>(rhs + offset_[i], n) = e.head(n);
+  });
+  timings_.solve += Seconds(t0, Clock::now());
+}
+
+double StrongCoupling::ReferenceForce() const {
+  double r = hull_reference_force_;
+  for (const LineSolver* L : lines_) r = std::max(r, L->ReferenceForce());
+  return r;
+}
+
+void StrongCoupling::AcceptStep() {
+  for (LineSolver* L : lines_) L->AcceptStep();
+  hull_->AcceptStep(h_.State(), t_);
+}
+
+// Global matrix, upper triangle by columns. Line i's free DOFs occupy [o_i, o_i + 3 n_i) (block b =
+// free node b + 1), the hull [H, H + 6). Column (line i, block b, component c): rows of block b-1
+// (A(b-1, b) = upper[b-1]) then block b rows 0..c (diag[b]). Hull column k: for every line its last
+// free block (K_If T, K_If = upper[n_i - 1], the block to the top node), then hull rows 0..k of
+// K_hh + Σ Tᵀ K_ff T (K_ff = diag[n_i], the top node's block).
+void StrongCoupling::BuildGlobalPattern() {
+  col_ptr_.assign(1, 0);
+  row_index_.clear();
+  for (int i = 0; i < num_lines(); ++i) {
+    const int nb = lines_[i]->num_dofs() / 3, o = offset_[i];
+    for (int b = 0; b < nb; ++b)
+      for (int c = 0; c < 3; ++c) {
+        if (b > 0)
+          for (int r = 0; r < 3; ++r) row_index_.push_back(o + 3 * (b - 1) + r);
+        for (int r = 0; r <= c; ++r) row_index_.push_back(o + 3 * b + r);
+        col_ptr_.push_back(static_cast<int>(row_index_.size()));
+      }
+  }
+  for (int k = 0; k < 6; ++k) {
+    for (int i = 0; i < num_lines(); ++i) {
+      const int nb = lines_[i]->num_dofs() / 3;
+      for (int r = 0; r < 3; ++r) row_index_.push_back(offset_[i] + 3 * (nb - 1) + r);
+    }
+    for (int r = 0; r <= k; ++r) row_index_.push_back(hull_offset_ + r);
+    col_ptr_.push_back(static_cast<int>(row_index_.size()));
+  }
+  cholmod_->Analyze(num_dofs_, col_ptr_, row_index_, options_.ordering);
+}
+
+void StrongCoupling::FillGlobal() {
+  double* x = cholmod_->values();
+  Mat6 Khh = K_hh_;
+  for (int i = 0; i < num_lines(); ++i) {
+    const auto& J = lines_[i]->tangent();
+    const int nb = lines_[i]->num_dofs() / 3;
+    for (int b = 0; b < nb; ++b)
+      for (int c = 0; c < 3; ++c) {
+        if (b > 0)
+          for (int r = 0; r < 3; ++r) *x++ = J.upper[b - 1](r, c);
+        for (int r = 0; r <= c; ++r) *x++ = J.diag[b](r, c);
+      }
+    Khh += T_[i].transpose() * J.diag[nb] * T_[i];
+  }
+  for (int k = 0; k < 6; ++k) {
+    for (int i = 0; i < num_lines(); ++i) {
+      const auto& J = lines_[i]->tangent();
+      const int nb = lines_[i]->num_dofs() / 3;
+      const Vec3 col = J.upper[nb - 1] * T_[i].col(k);
+      for (int r = 0; r < 3; ++r) *x++ = col(r);
+    }
+    for (int r = 0; r <= k; ++r) *x++ = Khh(r, k);
+  }
+}
+
+}  // namespace fps::engine

@@ -1,0 +1,142 @@
+#pragma once
+// Strong coupling (paper §3.2, Fig. 2): every line's free nodes and the hull's six generalized
+// coordinates q = (x_G, θ) form ONE implicit system, advanced by the same Newmark-family driver that
+// advances a single line. The hull enters as a 6-DOF node:
+//   translation:  (m I + A_tt) a_G + A_tr ω̇_g − F + Σ_i R_i = 0
+//   rotation:     Gᵀ [ A_rt a_G + (I_g + A_rr) ω̇_g + ω_g × I_g ω_g − M + Σ_i r_i × R_i ] = 0
+// with ω_g = G θ̇ (G = Aᵀ B), ω̇_g = G θ̈ + Aᵀ Ḃ θ̇, I_g = Aᵀ I A, loads (F, M, A) from the hull load
+// models at the trial state, and R_i = (I + G) of line i at its top node — the force the line needs
+// from its support. Large rotations: Newmark integrates the Euler angles themselves as generalized
+// coordinates and the rotational equation is projected with Gᵀ (virtual rotation δφ_g = G δθ), which
+// is exact for any rotation short of the pitch singularity (checked every evaluation).
+// Connection: exact kinematic constraint — a line's top node is not an unknown; it follows the hull,
+// x_f = x_G + Aᵀ X_f, and its Newton variation is δx_f = T_f δq, T_f = [I, −[r_f]× G].
+//
+// Newton matrix (DOFs: lines in order, then q):
+//   [ K_II        K_If T      ]   K_II: the line's free-node blocks; K_If, K_fI, K_ff: its couplings to,
+//   [ Tᵀ K_fI   K_hh + Tᵀ K_ff T ]  and self-block of, the top node; K_hh: the hull's own block.
+// K_hh = w_m M_q + w_x (∂f/∂q + (γ/βΔt) ∂f/∂q̇) with the analytic generalized mass M_q and the
+// force part f differentiated by central differences (the line reactions held, so the lever-arm
+// terms of r_i × R_i are in it). The position-dependence of the added mass is not linearised.
+// With `symmetric` (required by the global Cholesky solver, default) every block is replaced by its
+// symmetric part — the residual is unchanged, so converged results are too; Newton just loses the
+// (small) nonsymmetric hydrodynamic terms.
+//
+// Two solvers of the same matrix:
+//   kGlobal: one sparse matrix over all DOFs, CHOLMOD LLᵀ, symbolic analysis once, numeric
+//            factorisation per Newton iteration (the paper's method).
+//   kCondensed: each line's matrix carries its top node as the last block, so its factorisation's
+//            last pivot is S_i = K_ff − K_fI K_II⁻¹ K_If and its forward sweep condenses the
+//            right-hand side; the hull solves (K_hh + Σ T_iᵀ S_i T_i) δq = b_h + Σ T_iᵀ g_i (6×6) and
+//            each line back-substitutes from δx_f = T_i δq. Per-line work runs on the ParallelRunner;
+//            reductions run in line order afterwards.
+#include <array>
+#include <chrono>
+#include <memory>
+#include <vector>
+
+#include "engine/core/parallel_runner.h"
+#include "engine/coupling/hull_kinematics.h"
+#include "engine/coupling/hull_model.h"
+#include "engine/integrators/newmark_family.h"
+#include "engine/line/line_solver.h"
+#include "engine/solvers/cholmod_solver.h"
+
+namespace fps::engine {
+
+enum class StcSolver { kCondensed, kGlobal };
+const char* ToString(StcSolver s);
+
+struct StcOptions {
+  StcSolver solver = StcSolver::kCondensed;
+  SparseOrdering ordering = SparseOrdering::kAmd;  // global solver only
+  bool symmetric = true;  // must be true for kGlobal
+  // Central-difference steps for the hull block: translations [m] and rotations [rad]. Relative
+  // errors ~ (step/L)² from truncation and eps |f| / (step k) from round-off; both < 1e-6 for hulls.
+  double fd_step_m = 1e-4;
+  double fd_step_rad = 1e-6;
+};
+
+// Per-phase wall times [s], summed over the run.
+struct StcTimings {
+  double line_evaluate = 0.0;  // line assembly + factorisation + condensation (parallel phase)
+  double hull = 0.0;           // hull loads and its tangent block
+  double reduction = 0.0;      // 6×6 reduction / global assembly
+  double factorize = 0.0;      // hull 6×6 or global CHOLMOD factorisation
+  double solve = 0.0;          // forward/back substitution (parallel) or global solve
+  long evaluations = 0, tangents = 0, solves = 0;
+};
+
+class StrongCoupling final : public NewmarkSystem {
+ public:
+  // lines[i] must have EnableTopCoupling() called with a mode matching options (done here).
+  // fairleads_body[i]: line i's top in body coordinates (from the CG). All pointers outlive this.
+  StrongCoupling(std::vector<LineSolver*> lines, std::vector<Vec3> fairleads_body, HullModel* hull,
+                 LoadSchedule schedule, StcOptions options, ParallelRunner* runner);
+
+  // Initial DOF vectors from the lines' current positions/velocities and the hull state.
+  Eigen::VectorXd InitialDisplacements(const RigidBodyState& hull) const;
+  Eigen::VectorXd InitialVelocities(const RigidBodyState& hull) const;
+  // The hull's rigid-body state from DOF vectors.
+  RigidBodyState HullState(const Eigen::VectorXd& d, const Eigen::VectorXd& v) const;
+
+  int num_lines() const { return static_cast<int>(lines_.size()); }
+  int hull_offset() const { return hull_offset_; }
+  const StcTimings& timings() const { return timings_; }
+  const StcOptions& options() const { return options_; }
+  // Loads on the hull at the last evaluation (hull models only, without the lines).
+  const HullLoads& hull_loads() const { return loads_; }
+  // Sum of the line forces on the hull (global) and their moment about the CG, at the last evaluation.
+  const Vec3& line_force() const { return line_force_; }
+  const Vec3& line_moment() const { return line_moment_; }
+  double global_factor_nnz() const { return cholmod_ ? cholmod_->factor_nnz() : 0.0; }
+
+  // --- NewmarkSystem ---
+  int num_dofs() const override { return num_dofs_; }
+  void PrepareStep(double t_new, const double* d_last, const double* v_last) override;
+  bool Evaluate(const double* d, const double* v, const double* abar, double* inertia, double* force,
+                const TangentWeights* w) override;
+  void Solve(double* rhs) override;
+  double ReferenceForce() const override;
+  void AcceptStep() override;
+
+ private:
+  // Hull residual parts at the generalized state h (line reactions frozen in top_in_/top_g_).
+  void HullParts(const GeneralizedHull& h, const LoadContext& ctx, Vec6* inertia, Vec6* force);
+  void HullForceOnly(const GeneralizedHull& h, const LoadContext& ctx, Vec6* force);
+  void HullTangent(const double* q, const double* qd, const double* qdd, const LoadContext& ctx,
+                   const TangentWeights& w);
+  void BuildGlobalPattern();
+  void FillGlobal();
+  LoadContext ContextAt(double t) const;
+
+  std::vector<LineSolver*> lines_;
+  std::vector<Vec3> fairleads_;
+  HullModel* hull_;
+  LoadSchedule schedule_;
+  StcOptions options_;
+  ParallelRunner* runner_;
+
+  std::vector<int> offset_;  // DOF offset of each line
+  int hull_offset_ = 0, num_dofs_ = 0;
+  double t_ = 0.0;
+  double hull_reference_force_ = 1.0;
+
+  GeneralizedHull h_;
+  HullLoads loads_, loads_work_;
+  Vec3 line_force_ = Vec3::Zero(), line_moment_ = Vec3::Zero();
+  std::vector<Vec3> top_in_, top_g_;                    // per line, frozen for the hull tangent
+  std::vector<Eigen::Matrix<double, 3, 6>> T_;           // per line at the last tangent
+  std::vector<Mat6> S_;                                  // per line condensed 6×6
+  std::vector<Vec6> g_;                                  // per line condensed rhs
+  std::vector<Eigen::VectorXd> ext_;                     // per line extended work vector
+  std::vector<char> line_ok_;
+  Mat6 K_hh_ = Mat6::Zero(), K_red_ = Mat6::Zero();
+  Eigen::PartialPivLU<Mat6> red_lu_;
+
+  std::unique_ptr<CholmodSolver> cholmod_;
+  std::vector<int> col_ptr_, row_index_;
+  StcTimings timings_;
+};
+
+}  // namespace fps::engine

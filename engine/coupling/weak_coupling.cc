@@ -1,0 +1,135 @@
+#include "engine/coupling/weak_coupling.h"
+
+#include "engine/core/error.h"
+#include "engine/core/ramp.h"
+#include "engine/hull/rigid_body.h"
+
+namespace fps::engine {
+
+namespace {
+using Clock = std::chrono::steady_clock;
+double Seconds(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double>(b - a).count(); }
+
+PointMotion PointOf(const RigidBodyState& s, const Vec3& X) {
+  PointMotion p;
+  p.x = BodyPointPosition(s, X);
+  p.v = BodyPointVelocity(s, X);
+  return p;
+}
+}  // namespace
+
+// RK4 stage loads: the hull models at the stage state plus the held line loads.
+class WeakCoupling::StageLoads final : public RigidBodyLoads {
+ public:
+  explicit StageLoads(WeakCoupling* w) : w_(w) {}
+  void Evaluate(const RigidBodyState& s, double t_s, HullLoads& out) override {
+    w_->hull_->Loads(s, w_->ContextAt(t_s), &out);
+    w_->last_loads_ = out;
+    out.force += w_->line_force_;
+    out.moment += w_->line_moment_;
+  }
+
+ private:
+  WeakCoupling* w_;
+};
+
+WeakCoupling::WeakCoupling(std::vector<LineSolver*> lines, std::vector<FairleadMotion*> tops,
+                           std::vector<Vec3> fairleads_body, std::vector<int> substeps, HullModel* hull,
+                           LoadSchedule schedule, ParallelRunner* runner)
+    : lines_(std::move(lines)),
+      tops_(std::move(tops)),
+      fairleads_(std::move(fairleads_body)),
+      substeps_(std::move(substeps)),
+      hull_(hull),
+      schedule_(schedule),
+      runner_(runner),
+      results_(lines_.size()) {
+  FPS_DEMAND(lines_.size() == tops_.size() && lines_.size() == fairleads_.size() &&
+                 lines_.size() == substeps_.size(),
+             "lines " << lines_.size() << " tops " << tops_.size() << " fairleads " << fairleads_.size());
+  for (int k : substeps_) FPS_DEMAND(k >= 1, "substeps " << k);
+}
+
+LoadContext WeakCoupling::ContextAt(double t) const {
+  const double r = Ramp(t, schedule_.ramp_s).r;
+  LoadContext c;
+  c.t_s = t;
+  c.scale = {r, schedule_.ramp_current ? r : 1.0};
+  c.wind = schedule_.ramp_current ? r : 1.0;
+  return c;
+}
+
+void WeakCoupling::PlaceFairleads(const RigidBodyState& s0) {
+  for (std::size_t i = 0; i < lines_.size(); ++i) tops_[i]->Hold(BodyPointPosition(s0, fairleads_[i]));
+}
+
+void WeakCoupling::ReduceLineLoads() {
+  line_force_.setZero();
+  line_moment_.setZero();
+  for (std::size_t i = 0; i < lines_.size(); ++i) {
+    const Vec3& F = lines_[i]->top_force();
+    const Vec3 r = BodyPointPosition(state_, fairleads_[i]) - state_.position;
+    line_force_ += F;
+    line_moment_ += r.cross(F);
+  }
+}
+
+void WeakCoupling::Start(const RigidBodyState& s0, double t0) {
+  state_ = s0;
+  t_ = t0;
+  ReduceLineLoads();
+}
+
+WkcStepReport WeakCoupling::Step(double dt) {
+  const auto t0 = Clock::now();
+  const RigidBodyState s0 = state_;
+  StageLoads stage(this);
+  const RigidBodyState s1 = Rk4Step(hull_->properties(), s0, t_, dt, stage);
+  const double t_new = t_ + dt;
+  const auto t1 = Clock::now();
+  timings_.hull += Seconds(t0, t1);
+
+  for (std::size_t i = 0; i < lines_.size(); ++i)
+    tops_[i]->SetSegment(t_, PointOf(s0, fairleads_[i]), t_new, PointOf(s1, fairleads_[i]));
+  runner_->ForEach(static_cast<int>(lines_.size()), [&](int i) {
+    const int k = substeps_[i];
+    const double h = dt / k;
+    StepResult total;
+    for (int j = 0; j < k; ++j) {
+      const StepResult r = lines_[i]->Advance(h);
+      total.iterations += r.iterations;
+      total.max_iterations = std::max(total.max_iterations, r.max_iterations);
+      total.cuts = std::max(total.cuts, r.cuts);
+      total.status = r.status;
+      total.residual_norm = r.residual_norm;
+      total.increment_norm = r.increment_norm;
+      total.worst_dof = r.worst_dof;
+      if (!r.ok()) break;
+    }
+    results_[i] = total;
+  });
+  const auto t2 = Clock::now();
+  timings_.lines += Seconds(t1, t2);
+
+  state_ = s1;
+  t_ = t_new;
+  hull_->AcceptStep(state_, t_);
+  ReduceLineLoads();
+  timings_.reduction += Seconds(t2, Clock::now());
+  ++timings_.steps;
+
+  WkcStepReport rep;
+  for (std::size_t i = 0; i < lines_.size(); ++i) {
+    rep.newton_iterations += results_[i].iterations;
+    if (!results_[i].ok() && rep.ok) {
+      rep.ok = false;
+      rep.failed_line = static_cast<int>(i);
+      rep.worst = results_[i];
+    } else if (rep.ok && results_[i].max_iterations >= rep.worst.max_iterations) {
+      rep.worst = results_[i];
+    }
+  }
+  return rep;
+}
+
+}  // namespace fps::engine

@@ -1,0 +1,81 @@
+#pragma once
+// Weak coupling (paper §3.1, Fig. 1), one hull step [t_n, t_{n+1}]:
+//   1. hull: classical RK4 of the 12 rigid-body ODEs with the hull load models evaluated at every
+//      stage and the line loads (force, and moment about the CG) held at their t_n values — the
+//      paper's one-step lag;
+//   2. prescribe: every fairlead follows the cubic Hermite curve through its positions and
+//      velocities at t_n and t_{n+1} (FairleadMotion);
+//   3. lines: each line advances with its own implicit integrator in k_i substeps of Δt/k_i (its own
+//      time step; subcycling) — independent, the parallel part (ParallelRunner);
+//   4. reduce: line top forces summed in line order into the force and moment about the CG at t_{n+1}.
+// Written as the loop above, the lag is: the hull step uses the line loads of the start of the step.
+#include <chrono>
+#include <vector>
+
+#include "engine/core/parallel_runner.h"
+#include "engine/coupling/fairlead_motion.h"
+#include "engine/coupling/hull_model.h"
+#include "engine/line/line_solver.h"
+
+namespace fps::engine {
+
+struct WkcTimings {
+  double hull = 0.0;       // RK4 (hull loads at 4 stages)
+  double lines = 0.0;      // the parallel line phase
+  double reduction = 0.0;  // fairlead loads summed
+  long steps = 0;
+};
+
+struct WkcStepReport {
+  bool ok = true;
+  int failed_line = -1;       // first failing line (in line order)
+  StepResult worst;           // the failing line's result, or the one with most iterations
+  int newton_iterations = 0;  // summed over lines and substeps
+};
+
+class WeakCoupling {
+ public:
+  // tops[i] is the TopMotionSource line i was built with. substeps[i] >= 1. All pointers outlive this.
+  WeakCoupling(std::vector<LineSolver*> lines, std::vector<FairleadMotion*> tops,
+               std::vector<Vec3> fairleads_body, std::vector<int> substeps, HullModel* hull,
+               LoadSchedule schedule, ParallelRunner* runner);
+
+  // Holds every fairlead at the hull pose s0 (call before the lines' statics / StartDynamics).
+  void PlaceFairleads(const RigidBodyState& s0);
+  // Starts at t0 from hull state s0; the lines must have been started (StartDynamics) at t0 with
+  // the fairleads placed, so their top forces are current.
+  void Start(const RigidBodyState& s0, double t0);
+  // Advances the whole system by dt. On a line failure the hull and the other lines have advanced;
+  // the report names the first failing line (the run stops there).
+  WkcStepReport Step(double dt);
+
+  const RigidBodyState& state() const { return state_; }
+  double time() const { return t_; }
+  const Vec3& line_force() const { return line_force_; }
+  const Vec3& line_moment() const { return line_moment_; }
+  const WkcTimings& timings() const { return timings_; }
+  const std::vector<StepResult>& line_results() const { return results_; }
+  // The hull loads (without the lines) at the last RK4 stage evaluation at t_{n+1}-ish (diagnostic).
+  const HullLoads& last_hull_loads() const { return last_loads_; }
+
+ private:
+  class StageLoads;
+  LoadContext ContextAt(double t) const;
+  void ReduceLineLoads();
+
+  std::vector<LineSolver*> lines_;
+  std::vector<FairleadMotion*> tops_;
+  std::vector<Vec3> fairleads_;
+  std::vector<int> substeps_;
+  HullModel* hull_;
+  LoadSchedule schedule_;
+  ParallelRunner* runner_;
+  RigidBodyState state_;
+  double t_ = 0.0;
+  Vec3 line_force_ = Vec3::Zero(), line_moment_ = Vec3::Zero();
+  std::vector<StepResult> results_;
+  HullLoads last_loads_;
+  WkcTimings timings_;
+};
+
+}  // namespace fps::engine

@@ -1,0 +1,49 @@
+#pragma once
+// Sparse symmetric positive-definite solver on SuiteSparse CHOLMOD: the strongly coupled system's
+// global factorisation (the paper's method). The pattern is fixed for a run: symbolic analysis (with
+// the fill-reducing ordering) once, numeric factorisation every Newton iteration into the same
+// factor, solves into preallocated workspaces (cholmod_solve2), so the time loop allocates nothing
+// after the first factorisation.
+//
+// Not thread-safe: one CholmodSolver (and its cholmod_common) per thread, as CHOLMOD requires.
+#include <string>
+#include <vector>
+
+namespace fps::engine {
+
+enum class SparseOrdering { kNatural, kAmd, kMetis };
+const char* ToString(SparseOrdering o);
+
+class CholmodSolver {
+ public:
+  CholmodSolver();
+  ~CholmodSolver();
+  CholmodSolver(const CholmodSolver&) = delete;
+  CholmodSolver& operator=(const CholmodSolver&) = delete;
+
+  // The upper triangle of an n×n symmetric matrix in compressed-column form (row indices ascending
+  // within each column, diagonal included). Runs the symbolic analysis with the ordering.
+  void Analyze(int n, const std::vector<int>& col_ptr, const std::vector<int>& row_index,
+               SparseOrdering ordering);
+  // The numerical values of the pattern's entries, in pattern order; fill before Factorize.
+  double* values();
+  int nnz() const { return nnz_; }
+  // Numeric Cholesky factorisation of the current values; false if not positive definite.
+  bool Factorize();
+  // Solves A x = b in place.
+  void Solve(double* b);
+
+  // Nonzeros of the factor L (fill-in), after Factorize.
+  double factor_nnz() const;
+  int n() const { return n_; }
+  std::string last_error() const { return error_; }
+
+ private:
+  struct Impl;
+  Impl* impl_;
+  int n_ = 0;
+  int nnz_ = 0;
+  std::string error_;
+};
+
+}  // namespace fps::engine
