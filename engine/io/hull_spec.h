@@ -37,8 +37,8 @@ enum class OrderingKind { kNatural, kAmd, kMetis };
 
 struct CouplingSpec {
   CouplingKind kind = CouplingKind::kWkc;  // with a hull; kNone = lines with prescribed tops
-  double hull_dt_s = 0.0;                  // WkC hull step; 0 = analysis.dt_s
-  int line_substeps = 1;                   // WkC line substeps per hull step
+  // WkC: analysis.dt_s is the hull step; each line advances in line_substeps steps of dt/k inside it.
+  int line_substeps = 1;
   OrderingKind ordering = OrderingKind::kAmd;  // StC global
   bool symmetric_tangent = true;           // StC (global requires it)
 };

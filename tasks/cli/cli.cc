@@ -20,6 +20,8 @@
 #include "engine/io/scenario_loader.h"
 #include "engine/stats/running_stats.h"
 #include "fps/version.h"
+#include "tasks/cli/coupled_run.h"
+#include "tasks/cli/waves_command.h"
 #include "tasks/graph/line_step_graph.h"
 
 namespace fps::tasks {
@@ -32,9 +34,10 @@ using engine::Scenario;
 constexpr const char* kHelp = R"(fpsflow — coupled nonlinear time-domain analysis of floating production systems
 
 Usage:
-  fpsflow run SCENARIO [--out DIR] [--threads N] [--duration S] [--dt S] [--quiet]
-  fpsflow statics SCENARIO [--json]
+  fpsflow run SCENARIO [--out DIR] [--threads N] [--duration S] [--dt S] [--coupling C] [--quiet]
+  fpsflow statics SCENARIO [--json] [--coupling C]
   fpsflow validate SCENARIO
+  fpsflow waves SCENARIO --out DIR [--at X,Y] [--duration S] [--dt S]
   fpsflow --help | --version
 
 Commands:
@@ -45,15 +48,23 @@ Commands:
                scenario.expanded.yaml  the scenario with every default filled in
              Files are written as *.part, flushed as the run goes, and renamed when it ends; a run
              killed part-way leaves timeseries.csv.part parseable up to its last line.
-  statics    static equilibrium of every line; prints top tension H, V, T, angle, touchdown point and
+             With a hull: hull motions (x, y, z, roll, pitch, yaw, velocities), the lines' total
+             force on it, per line top position/tension/force, Newton iterations per step, and
+             per-phase wall times in summary.json.
+  statics    static equilibrium of every line (with a hull: of hull and lines together); prints top tension H, V, T, angle, touchdown point and
              grounded length per line (--json: machine-readable).
   validate   checks the scenario and builds the meshes; prints every problem found.
+  waves      the sea the run will see, without the ramp: DIR/elevation.csv (t_s, eta_m at X,Y,
+             default 0,0), DIR/spectrum.csv (target vs realised component spectrum, and the Welch
+             periodogram of the record), DIR/waves_summary.json (Hs target / components / record,
+             Tp, component counts, quasi-repeat period). --duration/--dt default to the analysis'.
 
 Options:
   --out DIR       output directory for `run`
   --threads N     worker threads (default: all cores); results are identical for every N
   --duration S    override analysis.duration_s
   --dt S          override analysis.dt_s
+  --coupling C    override analysis.coupling.type: wkc | stc-global | stc-condensed | none
   --quiet         no progress on stderr (progress is shown only on a terminal anyway)
   --json          `statics`: print JSON
 
@@ -67,14 +78,29 @@ Examples:
   fpsflow statics scenarios/taut_mooring.yaml
   fpsflow run scenarios/taut_mooring.yaml --out out/taut --duration 60
   fpsflow run scenarios/verification/taut_string.yaml --threads 1 --quiet
+  fpsflow waves scenarios/taut_mooring.yaml --out out/taut_waves --duration 1200
+  fpsflow run scenarios/verification/moored_hull_decay.yaml --coupling stc-condensed --out out/decay_stc
 )";
 
 struct Args {
   std::string command, scenario, out;
   int threads = 0;
   std::optional<double> duration, dt;
+  std::optional<std::string> coupling;
   bool quiet = false, json = false;
 };
+
+bool Coupled(const Scenario& sc) { return sc.hull.present && sc.analysis.coupling.kind != engine::CouplingKind::kNone; }
+
+CoupledRunOptions CoupledOptions(const Args& a) {
+  CoupledRunOptions o;
+  o.scenario_file = a.scenario;
+  o.out_dir = a.out;
+  o.threads = a.threads;
+  o.quiet = a.quiet;
+  o.json = a.json;
+  return o;
+}
 
 int Usage(const std::string& msg) {
   std::fprintf(stderr, "fpsflow: %s\nRun 'fpsflow --help' for usage.\n", msg.c_str());
@@ -97,6 +123,23 @@ void ApplyOverrides(const Args& a, Scenario* sc) {
   if (a.dt) {
     if (*a.dt > 0) sc->analysis.dt_s = *a.dt;
     else problems.push_back({"--dt", "must be > 0, got " + std::to_string(*a.dt), "", 0});
+  }
+  if (a.coupling) {
+    const std::vector<std::pair<std::string, engine::CouplingKind>> kinds = {
+        {"none", engine::CouplingKind::kNone}, {"wkc", engine::CouplingKind::kWkc},
+        {"stc-global", engine::CouplingKind::kStcGlobal}, {"stc-condensed", engine::CouplingKind::kStcCondensed}};
+    bool found = false;
+    for (const auto& [w, k] : kinds)
+      if (*a.coupling == w) {
+        sc->analysis.coupling.kind = k;
+        found = true;
+      }
+    if (!found)
+      problems.push_back({"--coupling", "must be one of none, wkc, stc-global, stc-condensed, got '" + *a.coupling + "'", "", 0});
+    else if (!sc->hull.present && sc->analysis.coupling.kind != engine::CouplingKind::kNone)
+      problems.push_back({"--coupling", "the scenario has no hull to couple", "", 0});
+    else if (sc->analysis.coupling.kind == engine::CouplingKind::kStcGlobal && !sc->analysis.coupling.symmetric_tangent)
+      problems.push_back({"--coupling", "stc-global needs analysis.coupling.symmetric_tangent: true", "", 0});
   }
   if (sc->analysis.output_interval_s < sc->analysis.dt_s) sc->analysis.output_interval_s = sc->analysis.dt_s;
   if (!problems.empty()) throw InputError(problems);
@@ -159,6 +202,7 @@ std::vector<engine::LineStaticsReport> RunStatics(LineAnalysis& an) {
 
 int CmdValidate(const Args& a) {
   Scenario sc = engine::LoadScenarioFile(a.scenario);
+  ApplyOverrides(a, &sc);
   auto an = BuildAnalysis(sc);
   int nodes = 0;
   for (int i = 0; i < an->num_lines(); ++i) nodes += an->built(i).model.num_nodes();
@@ -169,6 +213,8 @@ int CmdValidate(const Args& a) {
 
 int CmdStatics(const Args& a) {
   Scenario sc = engine::LoadScenarioFile(a.scenario);
+  ApplyOverrides(a, &sc);
+  if (Coupled(sc)) return StaticsCoupled(sc, CoupledOptions(a));
   auto an = BuildAnalysis(sc);
   const auto reps = RunStatics(*an);
   if (a.json) {
@@ -210,6 +256,7 @@ int CmdRun(const Args& a) {
   const auto wall0 = Clock::now();
   Scenario sc = engine::LoadScenarioFile(a.scenario);
   ApplyOverrides(a, &sc);
+  if (Coupled(sc)) return RunCoupled(sc, CoupledOptions(a));
   auto an = BuildAnalysis(sc);
   const std::string out_dir = a.out.empty() ? "out/" + sc.name : a.out;
   const auto& ana = sc.analysis;
@@ -356,6 +403,7 @@ int CmdRun(const Args& a) {
 int CliMain(int argc, char** argv) {
   std::vector<std::string> v(argv + 1, argv + argc);
   if (v.empty()) return Usage("no command given");
+  if (v[0] == "waves") return WavesMain(std::vector<std::string>(v.begin() + 1, v.end()));
   Args a;
   std::vector<std::string> positional;
   for (std::size_t i = 0; i < v.size(); ++i) {
@@ -375,6 +423,10 @@ int CliMain(int argc, char** argv) {
       a.quiet = true;
     } else if (s == "--json") {
       a.json = true;
+    } else if (s == "--coupling") {
+      auto val = value(s.c_str());
+      if (!val) return Usage(s + " needs a value");
+      a.coupling = *val;
     } else if (s == "--out" || s == "--threads" || s == "--duration" || s == "--dt") {
       auto val = value(s.c_str());
       if (!val) return Usage(s + " needs a value");

@@ -1,0 +1,23 @@
+#pragma once
+// The `hull:` section of a scenario and `analysis.coupling:` (see scenarios/README.md), read with the
+// same checked readers as the rest of the file, and written back for scenario.expanded.yaml.
+#include <ostream>
+
+#include <yaml-cpp/yaml.h>
+
+#include "engine/io/scenario.h"
+#include "engine/io/yaml_reader.h"
+
+namespace fps::engine {
+
+void LoadHullSection(ProblemSink& sink, const YAML::Node& node, const EnvironmentSpec& env, HullSpec& hull);
+void LoadCouplingSection(ProblemSink& sink, const YAML::Node& node, CouplingSpec& coupling);
+// Cross-checks once everything is loaded (coupling needs a hull, lines attach to it...).
+void CheckHullAndCoupling(ProblemSink& sink, const Scenario& s);
+
+void WriteHullYaml(std::ostream& o, const HullSpec& hull);
+void WriteCouplingYaml(std::ostream& o, const CouplingSpec& c);  // indented for analysis:
+
+const char* CouplingName(CouplingKind k);
+
+}  // namespace fps::engine
