@@ -37,16 +37,18 @@ std::unique_ptr<HullModel> BuildHullModel(const Scenario& sc, const FluidField* 
   props.inertia_body_kg_m2 = h.mass_kg * h.radii_of_gyration_m.cwiseAbs2().asDiagonal().toDenseMatrix();
   auto model = std::make_unique<HullModel>(props);
   model->AddModel(std::make_unique<GravityLoad>(h.mass_kg, env.gravity_m_s2));
-  const Mat3 A0 = GlobalToBody(h.euler_deg * kDegToRad);
   if (h.hydrostatics.present) {
+    // The restoring is centred on the UPRIGHT hull with its CG at cg_m (body axes parallel to the
+    // global ones): a run may start heeled (euler_deg) for a decay test, and the restoring must still
+    // pull it back to upright.
     const LinearHydrostaticsSpec& hs = h.hydrostatics;
     LinearHydrostaticsParams p;
-    p.reference_point_body_m = A0 * (hs.reference_point_m - h.cg_m);
+    p.reference_point_body_m = hs.reference_point_m - h.cg_m;
     p.reference_position_m = hs.reference_point_m;
-    p.reference_euler_rad = h.euler_deg * kDegToRad;
+    p.reference_euler_rad = Vec3::Zero();
     p.stiffness = hs.stiffness;
     p.buoyancy_N = env.water_density_kg_m3 * env.gravity_m_s2 * hs.displaced_volume_m3;
-    p.buoyancy_centre_body_m = A0 * (hs.buoyancy_centre_m - h.cg_m);
+    p.buoyancy_centre_body_m = hs.buoyancy_centre_m - h.cg_m;
     model->AddModel(std::make_unique<LinearHydrostatics>(p));
   }
   if (!h.added_mass.isZero() || !h.damping.isZero())

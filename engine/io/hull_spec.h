@@ -8,7 +8,8 @@
 
 namespace fps::engine {
 
-// Linear hydrostatic restoring about a reference point (e.g. the WAMIT origin at the waterline).
+// Linear hydrostatic restoring about a reference point (e.g. the WAMIT origin at the waterline), for
+// the upright hull (zero Euler angles) with its CG at cg_m: positions are global in that pose.
 struct LinearHydrostaticsSpec {
   bool present = false;
   Vec3 reference_point_m = Vec3::Zero();  // global, at rest
