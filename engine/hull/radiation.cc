@@ -1,0 +1,152 @@
+#include "engine/hull/radiation.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "engine/core/error.h"
+#include "engine/hull/wamit_reference_point.h"
+
+namespace fps::engine {
+
+namespace {
+
+// AcceptStep/Add times are compared with the step grid to this fraction of dt: far above the
+// round-off of t = t0 + m dt after 1e6 steps, far below any real mismatch of step sizes.
+constexpr double kTimeSlackFraction = 1e-6;
+
+}  // namespace
+
+// K(t) = (2/π) ∫₀^Ω B(ω) cos(ωt) dω, B linear on each [w_a, w_b] with slope s = (B_b - B_a)/(w_b - w_a).
+// By parts, ∫ B cos(ωt) dω = [B sin(ωt)/t] + s [cos(ωt)/t²]; the first bracket telescopes over the
+// pieces to B(Ω) sin(Ωt)/t (B is continuous, and B(w_0) sin(w_0 t) = 0 when w_0 = 0 or B(w_0) = 0 is
+// prepended), and cos(w_b t) - cos(w_a t) = -2 sin(w̄ t) sin(h t / 2) avoids cancellation at small t.
+// At t = 0 the integral of the linear pieces is the trapezoid rule, exactly.
+Mat6 RetardationAt(std::span<const double> omega, std::span<const Mat6> damping, double t) {
+  FPS_DEMAND(omega.size() == damping.size() && !omega.empty(),
+             "omega.size()=" << omega.size() << " damping.size()=" << damping.size());
+  FPS_DEMAND(omega[0] >= 0.0, "omega[0]=" << omega[0]);
+  FPS_DEMAND(t >= 0.0, "t=" << t);
+  const std::size_t m = omega.size();
+  Mat6 integral = Mat6::Zero();
+  if (t == 0.0) {
+    integral = (0.5 * omega[0]) * damping[0];  // [0, ω_0] with B(0) = 0 (nothing when ω_0 = 0)
+    for (std::size_t i = 0; i + 1 < m; ++i) {
+      const double h = omega[i + 1] - omega[i];
+      FPS_DEMAND(h > 0.0, "frequencies must be strictly ascending at row " << i);
+      integral.noalias() += (0.5 * h) * (damping[i] + damping[i + 1]);
+    }
+    return (2.0 / kPi) * integral;
+  }
+  const double inv_t2 = 1.0 / (t * t);
+  // -2 sin(w̄ t) sin(h t / 2) / (t² h): the slope factor of one piece.
+  auto piece = [&](double wa, double wb) {
+    const double h = wb - wa;
+    return -2.0 * std::sin(0.5 * (wa + wb) * t) * std::sin(0.5 * h * t) * inv_t2 / h;
+  };
+  // Upper boundary term B(Ω) sin(Ωt)/t; the lower one is B(0) sin(0) = 0 in both cases below.
+  integral = damping[m - 1] * (std::sin(omega[m - 1] * t) / t);
+  if (omega[0] > 0.0) integral.noalias() += damping[0] * piece(0.0, omega[0]);  // B(0) = 0 prepended
+  for (std::size_t i = 0; i + 1 < m; ++i) {
+    FPS_DEMAND(omega[i + 1] > omega[i], "frequencies must be strictly ascending at row " << i);
+    integral.noalias() += (damping[i + 1] - damping[i]) * piece(omega[i], omega[i + 1]);
+  }
+  return (2.0 / kPi) * integral;
+}
+
+RetardationKernel ComputeRetardationKernel(std::span<const double> omega,
+                                           std::span<const Mat6> damping, double dt_s,
+                                           double truncation_s) {
+  FPS_DEMAND(dt_s > 0.0 && truncation_s >= dt_s, "dt=" << dt_s << " T_c=" << truncation_s);
+  const auto n = static_cast<std::size_t>(std::lround(truncation_s / dt_s));
+  RetardationKernel k;
+  k.dt_s = dt_s;
+  k.k.resize(n + 1);
+  for (std::size_t i = 0; i <= n; ++i)
+    k.k[i] = RetardationAt(omega, damping, dt_s * static_cast<double>(i));
+  return k;
+}
+
+RetardationKernel ComputeRetardationKernel(const RadiationTable& table, double dt_s,
+                                           double truncation_s) {
+  return ComputeRetardationKernel(table.omega_rad_s, table.damping, dt_s, truncation_s);
+}
+
+// ---- RadiationMemory ----------------------------------------------------------------------------
+
+RadiationMemory::RadiationMemory(RetardationKernel kernel, const Mat6& added_mass_infinite,
+                                 const Vec3& p_GO_body_m, double start_time_s)
+    : kernel_(std::move(kernel)),
+      added_mass_inf_(added_mass_infinite),
+      p_GO_body_(p_GO_body_m),
+      t_last_s_(start_time_s) {
+  FPS_DEMAND(kernel_.k.size() >= 2 && kernel_.dt_s > 0.0,
+             "kernel needs >= 2 samples, has " << kernel_.k.size() << ", dt=" << kernel_.dt_s);
+  history_.assign(kernel_.k.size(), Vec6::Zero());
+}
+
+double RadiationMemory::StageFraction(double t_s) const {
+  const double c = (t_s - t_last_s_) / kernel_.dt_s;
+  FPS_DEMAND(c >= -kTimeSlackFraction && c <= 1.0 + kTimeSlackFraction,
+             "radiation memory evaluated at t=" << t_s << " outside the step after the last accepted t="
+                                                << t_last_s_ << " (dt=" << kernel_.dt_s << ")");
+  return std::clamp(c, 0.0, 1.0);
+}
+
+// -I = -dt [½ K_0 ẋ + c P + (1 - c) Q]   (see the class comment).
+Vec6 RadiationMemory::MemoryLoad(const Vec6& xdot_O, double t_s) const {
+  const double c = StageFraction(t_s);
+  return -kernel_.dt_s * (0.5 * (kernel_.k[0] * xdot_O) + c * sum_shifted_ + (1.0 - c) * sum_aligned_);
+}
+
+void RadiationMemory::Add(const RigidBodyState& s, const LoadContext& ctx, HullLoads& out) {
+  const Vec3 r = ReferenceOffset(s, p_GO_body_);
+  AddLoadAtReference(r, MemoryLoad(ReferenceVelocity(s, r), ctx.t_s), out);
+  out.added_mass += AddedMassAboutCg(r, added_mass_inf_);
+}
+
+void RadiationMemory::AcceptStep(const RigidBodyState& s, double t_s) {
+  const double dt = kernel_.dt_s;
+  const Vec6 xdot = ReferenceVelocity(s, ReferenceOffset(s, p_GO_body_));
+  const std::size_t size = history_.size();
+  if (std::abs(t_s - t_last_s_) <= kTimeSlackFraction * dt) {
+    history_[head_] = xdot;  // the initial state: replaces h_0
+  } else {
+    FPS_DEMAND(std::abs(t_s - t_last_s_ - dt) <= kTimeSlackFraction * dt,
+               "radiation memory needs accepted steps of exactly dt=" << dt << ": last t=" << t_last_s_
+                                                                      << ", now t=" << t_s);
+    head_ = (head_ + size - 1) % size;  // the oldest sample's slot becomes h_0
+    history_[head_] = xdot;
+  }
+  t_last_s_ = t_s;
+  UpdateSums();
+}
+
+void RadiationMemory::UpdateSums() {
+  const std::size_t size = history_.size();
+  const std::size_t n_last = size - 1;  // N
+  Vec6 p = Vec6::Zero(), q = Vec6::Zero();
+  std::size_t prev = head_;  // index of h_{n-1}
+  for (std::size_t n = 1; n <= n_last; ++n) {
+    const std::size_t cur = prev + 1 == size ? 0 : prev + 1;
+    const double w = n == n_last ? 0.5 : 1.0;
+    p.noalias() += w * (kernel_.k[n] * history_[prev]);
+    q.noalias() += w * (kernel_.k[n] * history_[cur]);
+    prev = cur;
+  }
+  sum_shifted_ = p;
+  sum_aligned_ = q;
+}
+
+// ---- LinearRadiation ----------------------------------------------------------------------------
+
+LinearRadiation::LinearRadiation(const Mat6& added_mass, const Mat6& damping, const Vec3& p_GO_body_m)
+    : added_mass_(added_mass), damping_(damping), p_GO_body_(p_GO_body_m) {}
+
+// F_O = -B ẋ_O, and A (moved to the CG) into the added mass.
+void LinearRadiation::Add(const RigidBodyState& s, const LoadContext&, HullLoads& out) {
+  const Vec3 r = ReferenceOffset(s, p_GO_body_);
+  AddLoadAtReference(r, -(damping_ * ReferenceVelocity(s, r)), out);
+  out.added_mass += AddedMassAboutCg(r, added_mass_);
+}
+
+}  // namespace fps::engine
