@@ -1,0 +1,326 @@
+#include "engine/hull/morison_hull.h"
+
+#include <cmath>
+#include <sstream>
+#include <utility>
+
+#include "engine/core/rotations.h"
+#include "engine/hull/circular_segment.h"
+
+namespace fps::engine {
+namespace {
+
+const StillWater kStillWater;
+
+std::string Num(double v) {
+  std::ostringstream os;
+  os.precision(10);
+  os << v;
+  return os.str();
+}
+
+bool Finite(const Vec3& v) { return v.allFinite(); }
+
+// Added mass m acting along the projector P at lever r (global, about the CG) on [a_G; ω̇_g]: the
+// reaction is f = −m P (a_G + ω̇_g × r) = −m P (a_G − [r]× ω̇_g), its moment r × f, so
+//   M += m [ P, −P [r]× ; [r]× P, −[r]× P [r]× ]   (symmetric, positive semi-definite: m Jᵀ P J,
+// J = [I, −[r]×]). rot_inertia adds a mass spread along the axis about r: (m l²/12) P in the ω̇ block.
+// The lower-left block is written as the transpose of the upper-right and the ω̇ block symmetrised,
+// so M stays symmetric bit for bit.
+void AddPointAddedMass(Mat6& M, double m, const Mat3& P, const Vec3& r, double rot_inertia) {
+  const Mat3 S = Skew(r);
+  const Mat3 PS = P * S;
+  const Mat3 coupling = -m * PS;
+  const Mat3 rr = -m * (S * PS) + rot_inertia * P;
+  M.block<3, 3>(0, 0) += m * P;
+  M.block<3, 3>(0, 3) += coupling;
+  M.block<3, 3>(3, 0) += coupling.transpose();
+  M.block<3, 3>(3, 3) += 0.5 * (rr + rr.transpose());
+}
+
+}  // namespace
+
+std::vector<InputProblem> CheckHullMembers(std::span<const HullMemberSpec> members,
+                                           const std::string& path) {
+  std::vector<InputProblem> problems;
+  for (std::size_t i = 0; i < members.size(); ++i) {
+    const HullMemberSpec& m = members[i];
+    const std::string p = path + "[" + std::to_string(i) + "].";
+    auto add = [&](const std::string& field, const std::string& msg) {
+      problems.push_back(InputProblem{p + field, msg, "", 0});
+    };
+    if (!Finite(m.end_a_body_m)) add("end_a_body_m", "must be finite");
+    if (!Finite(m.end_b_body_m)) add("end_b_body_m", "must be finite");
+    if (Finite(m.end_a_body_m) && Finite(m.end_b_body_m) && m.end_a_body_m == m.end_b_body_m)
+      add("end_b_body_m", "must differ from end_a_body_m (a member needs a length)");
+    if (!(m.diameter_m > 0.0 && std::isfinite(m.diameter_m)))
+      add("diameter_m", "must be > 0, got " + Num(m.diameter_m));
+    const std::pair<const char*, double> coefficients[] = {{"Cd_normal", m.Cd_normal},
+                                                           {"Ca_normal", m.Ca_normal},
+                                                           {"Cd_axial", m.Cd_axial},
+                                                           {"Ca_axial", m.Ca_axial}};
+    for (const auto& [name, value] : coefficients)
+      if (!(value >= 0.0 && std::isfinite(value))) add(name, "must be >= 0, got " + Num(value));
+    if (m.strips < 1) add("strips", "must be >= 1, got " + std::to_string(m.strips));
+  }
+  return problems;
+}
+
+MorisonHull::MorisonHull(std::vector<HullMemberSpec> members, double rho_kg_m3, double g_m_s2,
+                         const FluidField* fluid, MorisonParts parts)
+    : specs_(std::move(members)), rho_(rho_kg_m3), g_(g_m_s2), fluid_(fluid), parts_(parts) {
+  FPS_DEMAND(rho_ > 0.0 && g_ > 0.0, "rho=" << rho_ << " g=" << g_);
+  const std::vector<InputProblem> problems = CheckHullMembers(specs_, "members");
+  FPS_DEMAND(problems.empty(), problems.front().ToString());
+  int n_strips = 0, n_nodes = 0;
+  members_.reserve(specs_.size());
+  for (const HullMemberSpec& spec : specs_) {
+    Member m;
+    m.a_body = spec.end_a_body_m;
+    m.b_body = spec.end_b_body_m;
+    m.length = (m.b_body - m.a_body).norm();
+    m.e_body = (m.b_body - m.a_body) / m.length;
+    m.dl = m.length / spec.strips;
+    m.radius = 0.5 * spec.diameter_m;
+    m.area = kPi * m.radius * m.radius;
+    m.cap_volume = kPi * spec.diameter_m * spec.diameter_m * spec.diameter_m / 12.0;
+    m.first_strip = n_strips;
+    m.first_node = n_nodes;
+    n_strips += spec.strips;
+    n_nodes += spec.strips + 1;
+    members_.push_back(m);
+  }
+  nodes_.assign(n_nodes, Vec3::Zero());
+  strips_.assign(n_strips, Wet{});
+  waterplane_.assign(n_strips, 0.0);
+  caps_.assign(2 * members_.size(), Wet{});
+  axis_.assign(members_.size(), Vec3::Zero());
+  const std::size_t n_points = n_strips + caps_.size();
+  points_.assign(n_points, Vec3::Zero());
+  u_fluid_.assign(n_points, Vec3::Zero());
+  a_fluid_.assign(n_points, Vec3::Zero());
+}
+
+void MorisonHull::Evaluate(const FluidField& field, const RigidBodyState& s, double t_s,
+                           FieldScale scale, bool need_kinematics) {
+  body_to_global_ = GlobalToBody(s.euler).transpose();
+  const Mat3& At = body_to_global_;
+  const std::size_t n_strips = strips_.size();
+  for (std::size_t j = 0; j < members_.size(); ++j) {
+    const Member& mb = members_[j];
+    const HullMemberSpec& spec = specs_[j];
+    const int n = spec.strips;
+    const Vec3 e = At * mb.e_body;
+    axis_[j] = e;
+    // σ = |e_h| = √(1 − e_z²) (hypot keeps it accurate near vertical); m = (e_z e − ẑ)/σ points down
+    // inside the cross-section. For a vertical axis the sections are horizontal and m is not needed.
+    const double sigma = std::hypot(e.x(), e.y());
+    const Vec3 down = sigma > 0.0 ? Vec3(e.z() * e.x() / sigma, e.z() * e.y() / sigma, -sigma)
+                                  : Vec3::Zero();
+    // Strip end points: x = x_G + Aᵀ X, X on the axis at k/n of the way from end a to end b.
+    const Vec3 d_body = mb.b_body - mb.a_body;
+    for (int k = 0; k <= n; ++k) {
+      const Vec3 X = (k == n) ? mb.b_body : Vec3(mb.a_body + (static_cast<double>(k) / n) * d_body);
+      nodes_[mb.first_node + k] = s.position + At * X;
+    }
+    for (int i = 0; i < n; ++i) {
+      const Vec3& p0 = nodes_[mb.first_node + i];
+      const Vec3& p1 = nodes_[mb.first_node + i + 1];
+      const Vec3 c = 0.5 * (p0 + p1);
+      // Locally flat water plane at the elevation above the strip centre.
+      const double eta = field.Elevation(c.x(), c.y(), t_s, scale);
+      const StripCut cut = CutCylinderStrip(mb.radius, mb.dl, sigma, p0.z() - eta, p1.z() - eta);
+      Wet& w = strips_[mb.first_strip + i];
+      w.volume = cut.volume_m3;
+      w.wet_length = cut.volume_m3 / mb.area;
+      w.point = c;
+      if (cut.volume_m3 > 0.0)
+        w.point += (cut.axial_moment_m4 / cut.volume_m3) * e + (cut.radial_moment_m4 / cut.volume_m3) * down;
+      waterplane_[mb.first_strip + i] = cut.waterplane_area_m2;
+      points_[mb.first_strip + i] = w.point;
+    }
+    // End caps: the end disc lies in a cross-section, so its wet part is a segment along the same m.
+    for (int end = 0; end < 2; ++end) {
+      const bool closed = end == 0 ? spec.cap_a : spec.cap_b;
+      const Vec3& p = nodes_[mb.first_node + (end == 0 ? 0 : n)];
+      Wet& w = caps_[2 * j + end];
+      w.point = p;
+      w.volume = 0.0;
+      if (closed) {
+        const double eta = field.Elevation(p.x(), p.y(), t_s, scale);
+        const DiscSegment seg = CutTiltedDisc(mb.radius, sigma, p.z() - eta);
+        w.volume = seg.area_m2 / mb.area;  // wet fraction φ
+        w.point += seg.centroid_m() * down;
+      }
+      points_[n_strips + 2 * j + end] = w.point;
+    }
+  }
+  if (need_kinematics) field.Kinematics(points_, t_s, scale, u_fluid_, a_fluid_);
+}
+
+// Buoyancy ρ g V_i ẑ at each wet centroid of the buoyant members; moment (p_i − x_G) × f.
+void MorisonHull::AccumulateBuoyancy(const RigidBodyState& s, HullLoads& out,
+                                     HullHydrostatics* diag) const {
+  const double rho_g = rho_ * g_;
+  Vec3 force = Vec3::Zero(), moment = Vec3::Zero(), first_moment = Vec3::Zero();
+  double volume = 0.0, waterplane = 0.0;
+  for (std::size_t j = 0; j < members_.size(); ++j) {
+    if (!specs_[j].buoyancy) continue;
+    const Member& mb = members_[j];
+    for (int i = 0; i < specs_[j].strips; ++i) {
+      const Wet& w = strips_[mb.first_strip + i];
+      waterplane += waterplane_[mb.first_strip + i];
+      if (w.volume <= 0.0) continue;
+      const Vec3 f(0.0, 0.0, rho_g * w.volume);
+      force += f;
+      moment += (w.point - s.position).cross(f);
+      volume += w.volume;
+      first_moment += w.volume * w.point;
+    }
+  }
+  out.force += force;
+  out.moment += moment;
+  if (diag != nullptr) {
+    diag->volume_m3 = volume;
+    diag->centre_of_buoyancy_m = volume > 0.0 ? Vec3(first_moment / volume) : s.position;
+    diag->waterplane_area_m2 = waterplane;
+    diag->force_N = force;
+    diag->moment_Nm = moment;
+  }
+}
+
+void MorisonHull::AccumulateHydrodynamic(const RigidBodyState& s, HullLoads& out) const {
+  const Mat3& At = body_to_global_;
+  const Vec3 omega_g = At * s.omega;
+  const std::size_t n_strips = strips_.size();
+  Vec3 force = Vec3::Zero(), moment = Vec3::Zero();
+  Mat6 added = Mat6::Zero();
+  for (std::size_t j = 0; j < members_.size(); ++j) {
+    const Member& mb = members_[j];
+    const HullMemberSpec& spec = specs_[j];
+    const Vec3& e = axis_[j];
+    const Mat3 P = Mat3::Identity() - e * e.transpose();
+    const Vec3 centripetal_axis = omega_g.cross(omega_g.cross(e));
+    for (int i = 0; i < spec.strips; ++i) {
+      const int k = mb.first_strip + i;
+      const Wet& w = strips_[k];
+      if (w.volume <= 0.0) continue;
+      const Vec3 r = w.point - s.position;
+      const Vec3 v_strip = s.velocity + omega_g.cross(r);
+      const Vec3 u_rn = P * (u_fluid_[k] - v_strip);
+      const Vec3& a_f = a_fluid_[k];
+      const double m_added = rho_ * spec.Ca_normal * w.volume;
+      // ½ ρ Cd D l |u_rn| u_rn + ρ V a_f + ρ Ca V P a_f − ρ Ca V P (ω_g × (ω_g × r)).
+      const Vec3 f = (0.5 * rho_ * spec.Cd_normal * spec.diameter_m * w.wet_length * u_rn.norm()) * u_rn +
+                     (rho_ * w.volume) * a_f + m_added * (P * a_f) -
+                     m_added * (P * omega_g.cross(omega_g.cross(r)));
+      force += f;
+      // The added mass spread over l along e adds −(m l²/12) e × (ω_g × (ω_g × e)) to the moment.
+      const double rot_inertia = m_added * w.wet_length * w.wet_length / 12.0;
+      moment += r.cross(f) - rot_inertia * e.cross(centripetal_axis);
+      if (m_added > 0.0) AddPointAddedMass(added, m_added, P, r, rot_inertia);
+    }
+    const Mat3 Pa = e * e.transpose();
+    for (int end = 0; end < 2; ++end) {
+      const Wet& w = caps_[2 * j + end];
+      if (w.volume <= 0.0) continue;  // open, or dry
+      const std::size_t k = n_strips + 2 * j + end;
+      const Vec3 r = w.point - s.position;
+      const Vec3 v_cap = s.velocity + omega_g.cross(r);
+      const double u_ra = e.dot(u_fluid_[k] - v_cap);
+      const double m_cap = rho_ * spec.Ca_axial * mb.cap_volume * w.volume;
+      // ½ ρ Cd_a A φ |u_ra| u_ra e + m_cap (e·a_f) e − m_cap (e·(ω_g × (ω_g × r))) e.
+      const double f_axial = 0.5 * rho_ * spec.Cd_axial * mb.area * w.volume * std::abs(u_ra) * u_ra +
+                             m_cap * e.dot(a_fluid_[k]) - m_cap * e.dot(omega_g.cross(omega_g.cross(r)));
+      const Vec3 f = f_axial * e;
+      force += f;
+      moment += r.cross(f);
+      if (m_cap > 0.0) AddPointAddedMass(added, m_cap, Pa, r, 0.0);
+    }
+  }
+  out.force += force;
+  out.moment += moment;
+  out.added_mass += added;
+}
+
+void MorisonHull::AddParts(const RigidBodyState& s, const LoadContext& ctx, MorisonParts parts,
+                           HullLoads& out) {
+  const FluidField& field = fluid_ != nullptr ? *fluid_ : kStillWater;
+  const bool hydro = parts != MorisonParts::kBuoyancy;
+  Evaluate(field, s, ctx.t_s, ctx.scale, hydro);
+  if (parts != MorisonParts::kHydrodynamic) AccumulateBuoyancy(s, out, nullptr);
+  if (hydro) AccumulateHydrodynamic(s, out);
+}
+
+void MorisonHull::Add(const RigidBodyState& s, const LoadContext& ctx, HullLoads& out) {
+  AddParts(s, ctx, parts_, out);
+}
+
+HullHydrostatics MorisonHull::Hydrostatics(const RigidBodyState& pose, const LoadContext& ctx) {
+  HullHydrostatics diag;
+  HullLoads scratch;
+  Evaluate(fluid_ != nullptr ? *fluid_ : kStillWater, pose, ctx.t_s, ctx.scale, false);
+  AccumulateBuoyancy(pose, scratch, &diag);
+  return diag;
+}
+
+HullHydrostatics MorisonHull::StillWaterHydrostatics(const RigidBodyState& pose) {
+  HullHydrostatics diag;
+  HullLoads scratch;
+  Evaluate(kStillWater, pose, 0.0, FieldScale{}, false);
+  AccumulateBuoyancy(pose, scratch, &diag);
+  return diag;
+}
+
+Vec6 MorisonHull::BuoyancyLoads(const FluidField& field, const RigidBodyState& pose, double t_s,
+                                FieldScale scale) {
+  HullLoads loads;
+  Evaluate(field, pose, t_s, scale, false);
+  AccumulateBuoyancy(pose, loads, nullptr);
+  Vec6 f;
+  f << loads.force, loads.moment;
+  return f;
+}
+
+// K(:, j) = −(L(q + δ_j) − L(q − δ_j)) / (2 δ_j), q = (x_G, θ), L = [F; M] of the buoyancy.
+Mat6 MorisonHull::Stiffness(const FluidField& field, const RigidBodyState& pose, double t_s,
+                            FieldScale scale, HydrostaticSteps steps) {
+  FPS_DEMAND(steps.translation_m > 0.0 && steps.rotation_rad > 0.0,
+             "steps " << steps.translation_m << " m, " << steps.rotation_rad << " rad");
+  Mat6 K;
+  for (int j = 0; j < 6; ++j) {
+    const double delta = j < 3 ? steps.translation_m : steps.rotation_rad;
+    RigidBodyState plus = pose, minus = pose;
+    if (j < 3) {
+      plus.position(j) += delta;
+      minus.position(j) -= delta;
+    } else {
+      plus.euler(j - 3) += delta;
+      minus.euler(j - 3) -= delta;
+    }
+    K.col(j) = -(BuoyancyLoads(field, plus, t_s, scale) - BuoyancyLoads(field, minus, t_s, scale)) /
+               (2.0 * delta);
+  }
+  return K;
+}
+
+Mat6 MorisonHull::HydrostaticStiffness(const RigidBodyState& pose, const LoadContext& ctx,
+                                       HydrostaticSteps steps) {
+  return Stiffness(fluid_ != nullptr ? *fluid_ : kStillWater, pose, ctx.t_s, ctx.scale, steps);
+}
+
+Mat6 MorisonHull::StillWaterHydrostaticStiffness(const RigidBodyState& pose, HydrostaticSteps steps) {
+  return Stiffness(kStillWater, pose, 0.0, FieldScale{}, steps);
+}
+
+Mat6 MorisonHull::StillWaterAddedMass(const RigidBodyState& pose) {
+  RigidBodyState still = pose;
+  still.velocity.setZero();
+  still.omega.setZero();
+  HullLoads loads;
+  Evaluate(kStillWater, still, 0.0, FieldScale{}, true);
+  AccumulateHydrodynamic(still, loads);
+  return loads.added_mass;
+}
+
+}  // namespace fps::engine

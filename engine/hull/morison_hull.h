@@ -1,0 +1,175 @@
+#pragma once
+// The hull as a set of circular-cylinder members (columns, pontoons, braces) fixed in the body frame:
+// Morison loads strip by strip and nonlinear hydrostatics from the instantaneous submerged geometry
+// (paper §2.1 and §4.2.3: the Morison / Froude–Krylov part of the hybrid hull model; Jacob 2005).
+//
+// Geometry at each call, at the instantaneous pose (x_G, θ → A = GlobalToBody(θ)): member end points
+// X_a, X_b (body) → global x = x_G + Aᵀ X; axis e = Aᵀ (X_b − X_a)/|X_b − X_a|; the member is cut into
+// `strips` equal strips of length dl. The water plane of a strip is horizontal at the instantaneous
+// elevation η(x_c, y_c) above the strip centre (FluidField::Elevation; z = 0 in still water); the wet
+// part of the strip is the plane cut of the cylinder, integrated exactly (circular_segment.h): wet
+// volume V_i, wet centroid p_i, equivalent wet length l_i = V_i / A (A = π D²/4). In still water, and
+// for any member in a wave field that is uniform along the strip, the submerged geometry is therefore
+// exact for any strip count; in waves the locally flat plane is a midpoint rule in the strip length.
+//
+// Loads per strip (ρ water density, global components, lever r_i = p_i − x_G, P = I − e eᵀ):
+//   kinematics at p_i: strip velocity v_i = v + ω_g × r_i (ω_g = Aᵀ ω); fluid u_f, a_f from ONE batched
+//   FluidField::Kinematics call per Add over all wet centroids and caps, FieldScale from the context.
+//   drag (normal)       f_D = ½ ρ Cd_normal D l_i |u_rn| u_rn,          u_rn = P (u_f − v_i)
+//   Froude–Krylov        f_K = ρ V_i a_f  (the FULL vector: the undisturbed pressure gradient integrated
+//                        over the wet volume, −∫∇p dV = ρ ∫ a_f dV; for a closed submerged member its axial
+//                        part equals the end-cap pressure difference, and it stays right for ends buried in
+//                        another member, whose caps see no water)
+//   diffraction          f_A = ρ Ca_normal V_i P a_f
+//   added mass           −ρ Ca_normal V_i P a_i,  a_i = a_G + ω̇_g × r_i + ω_g × (ω_g × r_i): the part in
+//                        (a_G, ω̇_g) goes to HullLoads::added_mass, the centripetal part to the force.
+//                        The strip's added mass is spread uniformly over l_i along the axis, which adds
+//                        (m_i l_i²/12) P to the rotational block (exact for uniform sections) and the
+//                        matching centripetal moment −(m_i l_i²/12) e × (ω_g × (ω_g × e)).
+//   buoyancy             f_B = ρ g V_i ẑ at p_i (members with buoyancy = true; never ramped).
+// End caps (closed ends, wet fraction φ = wet area / A of the end disc, point = wet centroid of the disc):
+//   axial drag           ½ ρ Cd_axial A φ |u_ra| u_ra e,  u_ra = e · (u_f − v_cap)
+//   axial added mass     m_cap = ρ Ca_axial V_cap φ with V_cap = π D³/12, half the DNV-RP-C205 disc
+//                        reference volume π D³/6 (a circular disc in free flow has C_A = 2/π on π D³/6,
+//                        i.e. ρ D³/3; one face of it is ρ D³/6 = ρ (2/π) π D³/12: Ca_axial = 2/π ≈ 0.64
+//                        reproduces a one-sided disc). Diffraction counterpart + m_cap (e · a_f) e and
+//                        reaction − m_cap e eᵀ a_cap (added-mass matrix) − centripetal part (force).
+// The Froude–Krylov axial part is in f_K; the caps add only drag and the diffraction/added mass.
+// Moments about the CG are Σ r × f; strips are summed member by member in input order, caps after each
+// member's strips, so the result is deterministic. Gravity is not here (another model adds −m g).
+#include <span>
+#include <string>
+#include <vector>
+
+#include "engine/core/error.h"
+#include "engine/core/types.h"
+#include "engine/environment/fluid_field.h"
+#include "engine/hull/hull_types.h"
+
+namespace fps::engine {
+
+struct HullMemberSpec {
+  std::string name;
+  Vec3 end_a_body_m = Vec3::Zero();  // member axis end points in BODY coordinates (origin at the CG)
+  Vec3 end_b_body_m = Vec3::Zero();
+  double diameter_m = 0.0;
+  double Cd_normal = 1.0, Ca_normal = 1.0;  // transverse drag and added-mass coefficients
+  double Cd_axial = 0.0, Ca_axial = 0.0;    // end-cap (axial) drag and added mass, per closed end
+  bool cap_a = true, cap_b = true;          // which ends are closed/exposed (inside another member: false)
+  int strips = 20;                          // strips along the axis, >= 1
+  bool buoyancy = true;                     // contributes to buoyancy (false: e.g. heave plates elsewhere)
+};
+
+// Problems in a member list (for the scenario loader: it adds file and line). path names the list,
+// e.g. "hull.members"; problems are reported as path[i].field.
+std::vector<InputProblem> CheckHullMembers(std::span<const HullMemberSpec> members,
+                                           const std::string& path);
+
+// Which loads MorisonHull::Add contributes. kHydrodynamic: drag, Froude–Krylov, diffraction, added
+// mass (for the linear-hydrostatics option, where a stiffness matrix replaces the buoyancy);
+// kBuoyancy: the nonlinear hydrostatic force only.
+enum class MorisonParts { kAll, kHydrodynamic, kBuoyancy };
+
+// Submerged geometry of the buoyant members at a pose, and their buoyancy loads.
+struct HullHydrostatics {
+  double volume_m3 = 0.0;                        // submerged volume
+  Vec3 centre_of_buoyancy_m = Vec3::Zero();      // global; x_G when nothing is submerged
+  double waterplane_area_m2 = 0.0;               // dV/d(water level): area cut by the water planes
+  Vec3 force_N = Vec3::Zero();                   // ρ g V ẑ
+  Vec3 moment_Nm = Vec3::Zero();                 // about the CG, global components
+};
+
+// Central-difference steps for HydrostaticStiffness. Buoyancy loads are piecewise smooth (kinks only
+// where the water line reaches a member end or a horizontal member's top/bottom generator), so the
+// truncation error is δ² |f'''| / 6: with the hull's length scales ≥ 1 m and angles ≤ O(1) rad,
+// δx = 1e-3 m and δθ = 1e-4 rad give relative truncation ≤ ~1e-7 and round-off ~ eps |f| / (δ |f'|)
+// ≤ ~1e-10 (|f| / |f'| ~ draft or lever ~ 10–100 m). Keep the steps below the distance to any kink.
+struct HydrostaticSteps {
+  double translation_m = 1e-3;
+  double rotation_rad = 1e-4;
+};
+
+class MorisonHull final : public HullLoadModel {
+ public:
+  // rho_kg_m3, g_m_s2 > 0; fluid must outlive the hull (nullptr = still water). Members are checked
+  // with FPS_DEMAND (the loader reports user errors through CheckHullMembers first). parts selects what
+  // Add contributes.
+  MorisonHull(std::vector<HullMemberSpec> members, double rho_kg_m3, double g_m_s2,
+              const FluidField* fluid, MorisonParts parts = MorisonParts::kAll);
+
+  // Adds the selected loads at state s, time ctx.t_s, fields scaled by ctx.scale. No allocation.
+  void Add(const RigidBodyState& s, const LoadContext& ctx, HullLoads& out) override;
+  void AddParts(const RigidBodyState& s, const LoadContext& ctx, MorisonParts parts, HullLoads& out);
+
+  // Submerged geometry and buoyancy at a pose (velocities ignored): under the fluid's instantaneous
+  // surface at ctx, or under still water (z = 0).
+  HullHydrostatics Hydrostatics(const RigidBodyState& pose, const LoadContext& ctx);
+  HullHydrostatics StillWaterHydrostatics(const RigidBodyState& pose);
+
+  // 6×6 hydrostatic stiffness K = −∂[F; M]/∂[x_G; θ] of the buoyancy loads (global force, moment about
+  // the CG) with respect to the hull DOFs (x_G, Euler angles θ) at a reference pose, by central finite
+  // differences with the given steps (12 evaluations, no allocation). At θ = 0 the Euler angles are the
+  // small rotations about the global axes. Gravity is not included (its moment about the CG is zero).
+  Mat6 HydrostaticStiffness(const RigidBodyState& pose, const LoadContext& ctx,
+                            HydrostaticSteps steps = {});
+  Mat6 StillWaterHydrostaticStiffness(const RigidBodyState& pose, HydrostaticSteps steps = {});
+
+  // Added-mass 6×6 (global, about the CG, on [a_G; ω̇_g]) at a pose in still water: Add's added_mass
+  // with zero velocity and no waves.
+  Mat6 StillWaterAddedMass(const RigidBodyState& pose);
+
+  std::span<const HullMemberSpec> members() const { return specs_; }
+  int strip_count() const { return static_cast<int>(strips_.size()); }
+  double rho_kg_m3() const { return rho_; }
+  double g_m_s2() const { return g_; }
+
+ private:
+  // Per member, precomputed in the body frame.
+  struct Member {
+    Vec3 a_body = Vec3::Zero();
+    Vec3 b_body = Vec3::Zero();
+    Vec3 e_body = Vec3::Zero();
+    double length = 0.0;
+    double dl = 0.0;
+    double radius = 0.0;
+    double area = 0.0;        // π D²/4
+    double cap_volume = 0.0;  // π D³/12
+    int first_strip = 0;
+    int first_node = 0;
+  };
+  // Per strip and per cap, refreshed by every evaluation.
+  struct Wet {
+    Vec3 point = Vec3::Zero();  // wet centroid (global); the geometric centre when dry
+    double volume = 0.0;        // wet volume (strip) or wet area fraction φ (cap)
+    double wet_length = 0.0;    // V / A (strips)
+  };
+
+  // Positions, submerged geometry and (if fluid kinematics are needed) the batched kinematics.
+  void Evaluate(const FluidField& field, const RigidBodyState& s, double t_s, FieldScale scale,
+                bool need_kinematics);
+  void AccumulateBuoyancy(const RigidBodyState& s, HullLoads& out, HullHydrostatics* diag) const;
+  void AccumulateHydrodynamic(const RigidBodyState& s, HullLoads& out) const;
+  Vec6 BuoyancyLoads(const FluidField& field, const RigidBodyState& pose, double t_s, FieldScale scale);
+  Mat6 Stiffness(const FluidField& field, const RigidBodyState& pose, double t_s, FieldScale scale,
+                 HydrostaticSteps steps);
+
+  std::vector<HullMemberSpec> specs_;
+  std::vector<Member> members_;
+  double rho_;
+  double g_;
+  const FluidField* fluid_;
+  MorisonParts parts_;
+
+  // Work arrays, sized at construction.
+  Mat3 body_to_global_ = Mat3::Identity();  // Aᵀ at the last evaluated pose
+  std::vector<Vec3> nodes_;      // strip end points, Σ (strips + 1), global
+  std::vector<Wet> strips_;      // Σ strips
+  std::vector<Wet> caps_;        // 2 per member (index 2 m: end a, 2 m + 1: end b); unused if open
+  std::vector<Vec3> axis_;       // per member: e (global)
+  std::vector<Vec3> points_;     // kinematics points: strips, then caps
+  std::vector<Vec3> u_fluid_;
+  std::vector<Vec3> a_fluid_;
+  std::vector<double> waterplane_;  // per strip: waterplane area (diagnostics)
+};
+
+}  // namespace fps::engine
