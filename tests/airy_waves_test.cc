@@ -362,8 +362,109 @@ TEST(AiryWaves, ScaleMultipliesWavesAndElevation) {
   EXPECT_EQ(calm.u, Vec3::Zero());
 }
 
+// ---- Dynamic pressure ----------------------------------------------------------------------------
+
+constexpr double kRho = 1025.0;
+
+double DynP(const AiryWaves& w, const Vec3& p, double t, double scale = 1.0) {
+  AiryWaves::Workspace ws(w);
+  return w.DynamicPressure(p, t, scale, kRho, ws);
+}
+
+// Σ ρ g a: the scale of p_d.
+double PressureScale(const AiryWaves& w) {
+  double s = 0;
+  for (const auto& c : w.components()) s += kRho * kG * c.amplitude_m;
+  return s;
+}
+
+TEST(AiryWaves, DynamicPressureMatchesClosedForm) {
+  // p_d = ρ g Σ a cosh(k(z+h))/cosh(kh) cos θ with k from the dispersion relation and std::cosh:
+  // the kernel's e^{kz}(1 + e^{-2k(z+h)}) form differs by a few roundings (kh <= 4 here, no overflow).
+  const auto spec = TwoComponents();
+  const AiryWaves w(kDepth_m, kG, spec, Stretching::kVertical);
+  const double tol = kReorderTol * 4.0 * PressureScale(w);
+  for (double t : {0.0, 2.7}) {
+    for (const Vec3& p : InteriorPoints()) {
+      double expected = 0.0;
+      for (const auto& c : spec) {
+        const double omega = 2 * kPi / c.period_s;
+        const double k = SolveWavenumber(omega, kDepth_m, kG);
+        const double b = c.direction_deg * kDegToRad;
+        const double theta = k * (std::cos(b) * p.x() + std::sin(b) * p.y()) - omega * t + c.phase_deg * kDegToRad;
+        expected += kRho * kG * 0.5 * c.height_m * std::cosh(k * (p.z() + kDepth_m)) / std::cosh(k * kDepth_m) *
+                    std::cos(theta);
+      }
+      EXPECT_NEAR(DynP(w, p, t), expected, tol) << p.transpose();
+    }
+  }
+}
+
+TEST(AiryWaves, DynamicPressureDrivesTheAcceleration) {
+  // Linearised Euler equation: ρ ∂u/∂t = -∇p_d (gravity is balanced by the hydrostatic part). An
+  // independent check that the pressure's depth profile K agrees with the velocity profiles C and S.
+  const AiryWaves w(kDepth_m, kG, TwoComponents(), Stretching::kVertical);
+  const double tol = kFdSpaceTol * kRho * AccelerationScale(w);
+  const double d = kSpaceStep_m;
+  for (double t : {0.0, 3.1}) {
+    for (const Vec3& p : InteriorPoints()) {
+      const Vec3 a = Eval(w, p, t).a;
+      for (int j = 0; j < 3; ++j) {
+        const Vec3 e = Vec3::Unit(j) * d;
+        const double dpdx = (DynP(w, p + e, t) - DynP(w, p - e, t)) / (2 * d);
+        EXPECT_NEAR(kRho * a[j], -dpdx, tol) << "axis " << j << " at " << p.transpose();
+      }
+    }
+  }
+}
+
+TEST(AiryWaves, FreeSurfaceIsIsobaricWhereTheStretchingMapsItToZero) {
+  // Total pressure -ρ g z + p_d at z = η: zero (to rounding) under Wheeler everywhere and under
+  // vertical stretching in crests, where z' = 0 and K = 1, so p_d = ρ g η.
+  const double tol = 8 * kReorderTol * PressureScale(AiryWaves(kDepth_m, kG, TwoComponents(), Stretching::kWheeler));
+  int crests = 0, troughs = 0;
+  for (Stretching st : {Stretching::kWheeler, Stretching::kVertical}) {
+    const AiryWaves w(kDepth_m, kG, TwoComponents(), st);
+    for (double x = -30.0; x < 30.0; x += 1.7) {
+      const double t = 1.9, y = 0.3 * x;
+      const double eta = w.Elevation(x, y, t, 1.0);
+      if (st == Stretching::kVertical && eta < 0.0) continue;
+      (eta >= 0.0 ? crests : troughs) += 1;
+      EXPECT_NEAR(-kRho * kG * eta + DynP(w, Vec3(x, y, eta), t), 0.0, tol) << "x=" << x;
+      EXPECT_EQ(DynP(w, Vec3(x, y, eta + 1e-6), t), 0.0);  // in the air
+    }
+  }
+  EXPECT_GE(crests, 10);
+  EXPECT_GE(troughs, 5);
+}
+
+TEST(AiryWaves, DynamicPressureExtrapolationAndScale) {
+  const AiryWaves lin(kDepth_m, kG, TwoComponents(), Stretching::kExtrapolation);
+  const AiryWaves vert(kDepth_m, kG, TwoComponents(), Stretching::kVertical);
+  int tested = 0;
+  for (double x = -30.0; x < 30.0; x += 2.3) {
+    const double t = 0.8;
+    const double eta = lin.Elevation(x, 0.0, t, 1.0);
+    if (eta < 0.2) continue;
+    // Above z = 0: the value at 0 plus z times the vertical gradient just below 0 (one-sided FD of
+    // the unstretched profile, truncation ~ k δ / 2 relative: k <= 0.2 rad/m, δ = 1e-3 m → 1e-4).
+    const double d = kSpaceStep_m;
+    const double p0 = DynP(vert, Vec3(x, 0, 0.0), t);
+    const double grad = (p0 - DynP(vert, Vec3(x, 0, -d), t)) / d;
+    const double z = 0.5 * eta;
+    EXPECT_NEAR(DynP(lin, Vec3(x, 0, z), t), p0 + z * grad, 1e-4 * PressureScale(lin)) << x;
+    ++tested;
+  }
+  EXPECT_GE(tested, 5);
+  // Scale multiplies η (hence dryness) and the pressure.
+  const Vec3 p(3.0, 1.0, -5.0);
+  EXPECT_NEAR(DynP(vert, p, 1.0, 0.5), 0.5 * DynP(vert, p, 1.0), 1e-15 * PressureScale(vert));
+  EXPECT_EQ(DynP(vert, p, 1.0, 0.0), 0.0);
+}
+
 TEST(Ocean, ScaleFactorsAndVectorSum) {
   EnvironmentSpec env;
+  env.current_reference = CurrentReference::kMeanLevel;  // ocean_test checks the instantaneous one
   env.depth_m = kDepth_m;
   env.stretching = Stretching::kWheeler;
   env.waves = TwoComponents();

@@ -87,18 +87,26 @@ TEST(Ocean, CurrentOnlyAndCurrentUpToSurface) {
   EXPECT_EQ(u[3], Vec3::Zero());  // above still water: dry
   for (const Vec3& ai : a) EXPECT_EQ(ai, Vec3::Zero());
 
-  // Under a crest the surface current continues up to the instantaneous surface.
+  // Under a crest, with the depth below the mean level, the surface current continues up to the
+  // instantaneous surface; with the depth below the instantaneous surface (the default) the point
+  // 0.5 m under the crest reads the table at d = 0.5: 1.0 → (0, 0.5) over 50 m, 1 % of the way.
   WaveComponentSpec wave;
   wave.height_m = 4.0;
   wave.period_s = 10.0;
   env.waves = {wave};
   env.stretching = Stretching::kVertical;
-  const Ocean ocean(env);
   const std::vector<Vec3> q = {{0, 0, 1.5}};  // t = 0, x = 0: crest, η = 2
-  std::vector<Vec3> uq(1), aq(1), uw(1), aw(1);
-  ocean.Kinematics(q, 0.0, FieldScale{}, uq, aq);
-  ocean.waves().Kinematics(q, 0.0, 1.0, uw, aw);
-  ExpectVec(uq[0] - uw[0], 1.0, 0.0, "surface current in the crest");
+  for (CurrentReference ref : {CurrentReference::kMeanLevel, CurrentReference::kInstantaneousSurface}) {
+    env.current_reference = ref;
+    const Ocean ocean(env);
+    std::vector<Vec3> uq(1), aq(1), uw(1), aw(1);
+    ocean.Kinematics(q, 0.0, FieldScale{}, uq, aq);
+    ocean.waves().Kinematics(q, 0.0, 1.0, uw, aw);
+    if (ref == CurrentReference::kMeanLevel)
+      ExpectVec(uq[0] - uw[0], 1.0, 0.0, "surface current in the crest");
+    else
+      ExpectVec(uq[0] - uw[0], 0.99, 0.005, "0.5 m below the crest");
+  }
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "engine/core/error.h"
+#include "engine/environment/sea_state.h"
 
 namespace fps::engine {
 namespace {
@@ -438,6 +439,191 @@ TEST(ScenarioLoader, TautMooringScenarioMatchesTheCase) {
   EXPECT_EQ(s.analysis.integrator.alpha, -0.1);
   EXPECT_EQ(s.analysis.duration_s, 300.0);
   EXPECT_EQ(l.top_motion.sinusoids.size(), 2u);
+}
+
+}  // namespace
+}  // namespace fps::engine
+
+// ---- Environment: sea states, spreading, current reference, wind (issue 3) ----------------------
+
+namespace fps::engine {
+namespace {
+
+TEST(ScenarioLoaderEnvironment, ReadsSeaStatesCurrentMapFormAndWind) {
+  const Scenario s = LoadScenarioFile(kData + "loader_env_complete.yaml");
+  const EnvironmentSpec& e = s.environment;
+  EXPECT_EQ(e.current_reference, CurrentReference::kMeanLevel);
+  ASSERT_EQ(e.current.size(), 2u);
+  EXPECT_EQ(e.current[0].speed_m_s, 1.23);
+  EXPECT_EQ(e.stretching, Stretching::kVertical);
+  ASSERT_EQ(e.waves.size(), 1u);
+  ASSERT_EQ(e.spectra.size(), 5u);
+  const SeaStateSpec& j = e.spectra[0];
+  EXPECT_EQ(j.type, SpectrumType::kJonswap);
+  EXPECT_EQ(j.Hs_m, 7.16);
+  EXPECT_EQ(j.Tp_s, 14.78);
+  EXPECT_EQ(j.gamma, 2.5);
+  EXPECT_EQ(j.sigma_a, 0.06);
+  EXPECT_EQ(j.sigma_b, 0.1);
+  EXPECT_EQ(j.direction_deg, 10.0);
+  EXPECT_EQ(j.directions, 7);
+  EXPECT_EQ(j.spreading_s, 12.5);
+  EXPECT_EQ(j.components, 150);
+  EXPECT_EQ(j.omega_min_rad_s, 0.2);
+  EXPECT_EQ(j.omega_max_rad_s, 2.5);
+  EXPECT_EQ(j.discretisation, Discretisation::kRandomisedFrequency);
+  EXPECT_EQ(j.seed, 18446744073709551615ull);  // the whole uint64 range
+  // Defaults: seed = position in the list, automatic range resolved by ResolveOmegaRange.
+  const SeaStateSpec& pm = e.spectra[1];
+  EXPECT_EQ(pm.type, SpectrumType::kPiersonMoskowitz);
+  EXPECT_EQ(pm.seed, 1u);
+  EXPECT_EQ(pm.directions, 1);
+  EXPECT_EQ(pm.components, SeaStateSpec{}.components);
+  EXPECT_EQ(pm.discretisation, Discretisation::kEqualPeriod);
+  SeaStateSpec unresolved = pm;
+  unresolved.omega_min_rad_s = unresolved.omega_max_rad_s = 0.0;
+  EXPECT_EQ(pm.omega_min_rad_s, ResolveOmegaRange(unresolved).first);
+  EXPECT_EQ(pm.omega_max_rad_s, ResolveOmegaRange(unresolved).second);
+  const SeaStateSpec& oh = e.spectra[2];
+  EXPECT_EQ(oh.lambda, 3.0);
+  EXPECT_EQ(oh.Hs2_m, 4.0);
+  EXPECT_EQ(oh.Tp2_s, 8.0);
+  EXPECT_EQ(oh.lambda2, 1.2);
+  EXPECT_EQ(oh.discretisation, Discretisation::kEqualEnergy);
+  const SeaStateSpec& csv = e.spectra[3];
+  EXPECT_EQ(csv.csv, "loader_env_spectrum.csv");
+  EXPECT_EQ(csv.table_omega_rad_s, (std::vector<double>{0.2, 0.4, 0.6, 1.0, 1.6}));
+  EXPECT_EQ(csv.table_S_m2_s_rad, (std::vector<double>{0.0, 1.5, 3.0, 0.8, 0.0}));
+  EXPECT_EQ(csv.omega_min_rad_s, 0.2);
+  EXPECT_EQ(csv.omega_max_rad_s, 1.6);
+  const SeaStateSpec& inl = e.spectra[4];
+  EXPECT_EQ(inl.table_omega_rad_s, (std::vector<double>{0.3, 0.5, 1.0, 2.0}));
+  EXPECT_EQ(inl.table_S_m2_s_rad, (std::vector<double>{0.0, 2.0, 0.5, 0.0}));
+  const WindSpec& w = e.wind;
+  EXPECT_EQ(w.speed_m_s, 30.0);
+  EXPECT_EQ(w.direction_deg, 45.0);
+  EXPECT_EQ(w.profile, WindProfile::kLogarithmic);
+  EXPECT_EQ(w.power_law_exponent, 0.11);
+  EXPECT_EQ(w.roughness_length_m, 0.001);
+  EXPECT_EQ(w.air_density_kg_m3, 1.2);
+  EXPECT_EQ(w.gust, GustSpectrum::kApi);
+  EXPECT_EQ(w.api_a, 0.05);
+  EXPECT_EQ(w.gust_components, 128);
+  EXPECT_EQ(w.gust_f_min_hz, 0.002);
+  EXPECT_EQ(w.gust_f_max_hz, 0.5);
+  EXPECT_EQ(w.seed, 99u);
+  // The list form of environment.current keeps its meaning with the paper's default reference.
+  const Scenario m = LoadScenarioFile(kData + "loader_complete.yaml");
+  EXPECT_EQ(m.environment.current_reference, CurrentReference::kInstantaneousSurface);
+  EXPECT_EQ(m.environment.current.size(), 3u);
+  EXPECT_TRUE(m.environment.spectra.empty());
+  EXPECT_EQ(m.environment.wind.speed_m_s, 0.0);
+}
+
+TEST(ScenarioLoaderEnvironment, ExpandedYamlRoundTripsAndRealisesTheSameSea) {
+  const Scenario s1 = LoadScenarioFile(kData + "loader_env_complete.yaml");
+  const std::string y1 = ExpandedScenarioYaml(s1);
+  const Scenario s2 = LoadScenarioText(y1, "expanded.yaml", "/nonexistent");  // the table is inline
+  EXPECT_EQ(y1, ExpandedScenarioYaml(s2));
+  EXPECT_EQ(ScenarioHash(s1), ScenarioHash(s2));
+  EXPECT_EQ(s1.environment.spectra[3].table_S_m2_s_rad, s2.environment.spectra[3].table_S_m2_s_rad);
+  EXPECT_EQ(s2.environment.spectra[3].csv, "");  // written inline: the expanded file stands alone
+  EXPECT_EQ(s1.environment.spectra[0].seed, s2.environment.spectra[0].seed);
+  const auto c1 = EnvironmentWaveComponents(s1.environment), c2 = EnvironmentWaveComponents(s2.environment);
+  ASSERT_EQ(c1.size(), c2.size());
+  for (std::size_t i = 0; i < c1.size(); ++i) {
+    EXPECT_EQ(c1[i].height_m, c2[i].height_m);
+    EXPECT_EQ(c1[i].period_s, c2[i].period_s);
+    EXPECT_EQ(c1[i].phase_deg, c2[i].phase_deg);
+    EXPECT_EQ(c1[i].direction_deg, c2[i].direction_deg);
+  }
+}
+
+TEST(ScenarioLoaderEnvironment, HashCoversSeedsTablesAndWind) {
+  const Scenario a = LoadScenarioFile(kData + "loader_env_complete.yaml");
+  Scenario b = a;
+  b.environment.spectra[1].seed = ReplicateSeed(b.environment.spectra[1].seed, 1);
+  EXPECT_NE(ScenarioHash(a), ScenarioHash(b));
+  b = a;
+  b.environment.spectra[3].table_S_m2_s_rad[2] = std::nextafter(3.0, 4.0);
+  EXPECT_NE(ScenarioHash(a), ScenarioHash(b));
+  b = a;
+  b.environment.wind.seed += 1;
+  EXPECT_NE(ScenarioHash(a), ScenarioHash(b));
+  b = a;
+  b.environment.current_reference = CurrentReference::kInstantaneousSurface;
+  EXPECT_NE(ScenarioHash(a), ScenarioHash(b));
+}
+
+TEST(ScenarioLoaderEnvironment, ReportsEveryProblemWithPathAndLine) {
+  const auto ps = FileProblems(kData + "loader_env_errors.yaml");
+  struct Expect {
+    std::string path;
+    int line;
+    std::string text;
+    std::string file;  // "" = the scenario
+  };
+  const std::string bad_csv = kData + "loader_env_bad_spectrum.csv";
+  const std::vector<Expect> expected = {
+      {"environment.current.reference", 4, "did you mean 'instantaneous_surface'?", ""},
+      {"environment.waves.spectra[0].type", 8, "did you mean 'jonswap'?", ""},
+      {"environment.waves.spectra[1].gamma", 9, "not used by type pierson_moskowitz", ""},
+      {"environment.waves.spectra[2].spreading_s", 10, "required key missing", ""},
+      {"environment.waves.spectra[3].seed", 11, "expected a whole number in [0, 18446744073709551615], got '-1'", ""},
+      {"environment.waves.spectra[5].omega_max_rad_s", 13, "the frequency range is empty", ""},
+      {"environment.waves.spectra[6].Tp2_s", 14, "required key missing", ""},
+      {"environment.wind.api_a", 15, "must be in [0.01, 0.1], got 0.5", ""},
+      {"environment.waves.spectra[4].csv", 3, "column 2: expected a number, got 'abc'", bad_csv},
+      {"environment.waves.spectra[4].csv", 4, "strictly increasing: 0.10000000000000001 follows 0.20000000000000001", bad_csv},
+      {"environment.waves.spectra[4].csv", 5, "S_m2_s_rad must be >= 0, got -2", bad_csv},
+  };
+  ASSERT_EQ(ps.size(), expected.size()) << All(ps);
+  for (size_t i = 0; i < expected.size(); ++i) {
+    SCOPED_TRACE(expected[i].path);
+    EXPECT_EQ(ps[i].path, expected[i].path);
+    EXPECT_EQ(ps[i].line, expected[i].line);
+    EXPECT_NE(ps[i].message.find(expected[i].text), std::string::npos) << ps[i].message;
+    EXPECT_EQ(ps[i].file, expected[i].file.empty() ? kData + "loader_env_errors.yaml" : expected[i].file);
+  }
+}
+
+TEST(ScenarioLoaderEnvironment, TypeSpecificRules) {
+  struct Case {
+    std::string env;
+    std::string path;
+    std::string message_part;
+  };
+  const std::vector<Case> cases = {
+      {"{waves: {spectra: [{type: table, Hs_m: 2, table: [[0.1, 1], [0.2, 1]]}]}}",
+       "environment.waves.spectra[0].Hs_m", "not used by type table"},
+      {"{waves: {spectra: [{type: table}]}}", "environment.waves.spectra[0]", "needs csv or table"},
+      {"{waves: {spectra: [{type: table, table: [[0.1, 0], [0.2, 0]]}]}}", "environment.waves.spectra[0]",
+       "no energy"},
+      {"{waves: {spectra: [{type: table, table: [[0.1, 1]]}]}}", "environment.waves.spectra[0].table",
+       "at least 2 rows"},
+      {"{waves: {spectra: [{type: table, table: [[0.1, 1], [0.3]]}]}}", "environment.waves.spectra[0].table[1]",
+       "expected [omega_rad_s, S_m2_s_rad]"},
+      {"{waves: {spectra: [{type: jonswap, Hs_m: 2, Tp_s: 8, spreading_s: 4}]}}",
+       "environment.waves.spectra[0].spreading_s", "not used with directions: 1"},
+      {"{waves: {spectra: [{type: jonswap, Hs_m: 2, Tp_s: 8, gamma: 0.5}]}}", "environment.waves.spectra[0].gamma",
+       "must be >= 1"},
+      {"{waves: {spectra: [{type: jonswap, Hs_m: 2, Tp_s: 8, discretisation: equal}]}}",
+       "environment.waves.spectra[0].discretisation", "must be one of equal_period, randomised_frequency, equal_energy"},
+      {"{waves: {spectra: [{type: jonswap, Hs_m: 2, Tp_s: 8, seed: 18446744073709551616}]}}",
+       "environment.waves.spectra[0].seed", "expected a whole number"},
+      {"{wind: {gust_f_min_hz: 1.0, gust_f_max_hz: 0.5}}", "environment.wind.gust_f_max_hz", "must be > gust_f_min_hz"},
+      {"{wind: {gust: apii}}", "environment.wind.gust", "did you mean 'api'?"},
+      {"{current: {reference: mean_level, profile: [{depth_m: 10, speed_m_s: 1}, {depth_m: 5, speed_m_s: 0}]}}",
+       "environment.current.profile[1].depth_m", "strictly increasing"},
+      {"{current: {profile: [], refrence: mean_level}}", "environment.current.refrence", "did you mean 'reference'?"},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.env);
+    const auto ps = ProblemsOf(Minimal("", "environment: " + c.env + "\n"));
+    ASSERT_EQ(ps.size(), 1u) << All(ps);
+    EXPECT_EQ(ps[0].path, c.path);
+    EXPECT_NE(ps[0].message.find(c.message_part), std::string::npos) << ps[0].message;
+  }
 }
 
 }  // namespace

@@ -2,10 +2,14 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <functional>
 #include <numbers>
 #include <vector>
+
+#include "engine/environment/sea_state.h"
 
 namespace fps::engine {
 namespace {
@@ -150,6 +154,234 @@ TEST(RealiseSea, EqualPeriodFrequenciesAreFixedRandomisedAreNot) {
       EXPECT_NEAR(p1[j - 1].period_s - p1[j].period_s, dt, 1e-12 * kTwoPi / 0.2);
     }
   }
+}
+
+// ---- Ochi–Hubble -------------------------------------------------------------------------------
+
+// The integral is truncated to [0.1 ω_low, 40 ω_high]. With u = q (ωp/ω)⁴ a peak's energy above ω
+// is the regularised lower incomplete gamma P(λ, ε), ε = q (ωp/ω)⁴, ≈ ε^λ / (λ Γ(λ)) for small ε:
+// 8e-6 of m0 for λ = 0.8, 5e-7 for λ = 1. The test subtracts that leading term (the next is
+// O(ε^{λ+1}) < 1e-12); below 0.1 ω_low the tail is e^{-q 10⁴}, nil. Simpson with 40000 intervals
+// resolves the narrowest peak used (λ = 6, width ~ 0.07 ωp) to ~1e-10.
+constexpr double kOchiHubbleM0Tol = 1e-8;
+constexpr int kOchiSimpsonIntervals = 40000;
+// Closed-form values against the implementation (which evaluates in logs): a few ulp of rounding
+// in lgamma/exp/log.
+constexpr double kClosedFormTol = 1e-13;
+
+TEST(OchiHubbleDensity, ZerothMomentIsTheSumOfBothPeaks) {
+  struct Case {
+    double H1, T1, l1, H2, T2, l2;
+  };
+  for (const Case& c : {Case{3.0, 16.0, 3.0, 4.0, 8.0, 1.0}, Case{2.0, 12.0, 0.8, 0.0, 0.0, 1.0},
+                        Case{1.5, 20.0, 6.0, 5.0, 9.0, 1.7}}) {
+    const SpectrumFn S = [c](double w) { return OchiHubbleDensity(w, c.H1, c.T1, c.l1, c.H2, c.T2, c.l2); };
+    const double w_lo = 0.1 * kTwoPi / std::max(c.T1, c.T2 > 0 ? c.T2 : c.T1);
+    const double w_hi = 40.0 * kTwoPi / std::min(c.T1, c.T2 > 0 ? c.T2 : c.T1);
+    const double m0 = SpectralMoment(S, 0, w_lo, w_hi, kOchiSimpsonIntervals);
+    auto tail = [w_hi](double H, double T, double l) {  // energy above w_hi, leading term
+      if (H == 0.0) return 0.0;
+      const double eps = (l + 0.25) * std::pow(kTwoPi / T / w_hi, 4);
+      return H * H / 16.0 * std::pow(eps, l) / (l * std::tgamma(l));
+    };
+    const double expected = (c.H1 * c.H1 + c.H2 * c.H2) / 16.0 - tail(c.H1, c.T1, c.l1) - tail(c.H2, c.T2, c.l2);
+    EXPECT_NEAR(m0 / expected, 1.0, kOchiHubbleM0Tol) << c.l1;
+  }
+}
+
+TEST(OchiHubbleDensity, LambdaOneIsPiersonMoskowitzAndPeaksAtTp) {
+  for (double w : {0.2, 0.5, kWp, 1.0, 2.0})
+    EXPECT_NEAR(OchiHubbleDensity(w, kHs, kTp, 1.0, 0.0, 0.0, 1.0), PiersonMoskowitzDensity(w, kHs, kTp),
+                kClosedFormTol * PiersonMoskowitzDensity(kWp, kHs, kTp));
+  // One peak: S(ωp) = (1/4) q^λ e^{-q} Hs² / (Γ(λ) ωp), q = (4λ+1)/4, and ωp is the maximum.
+  for (double lambda : {0.7, 2.5, 8.0}) {
+    const double q = (4.0 * lambda + 1.0) / 4.0;
+    const double peak = 0.25 * std::pow(q, lambda) * std::exp(-q) * kHs * kHs / (std::tgamma(lambda) * kWp);
+    const double s = OchiHubbleDensity(kWp, kHs, kTp, lambda, 0.0, 0.0, 1.0);
+    EXPECT_NEAR(s, peak, kClosedFormTol * peak) << lambda;
+    EXPECT_LT(OchiHubbleDensity(kWp * (1 - 1e-3), kHs, kTp, lambda, 0.0, 0.0, 1.0), s);
+    EXPECT_LT(OchiHubbleDensity(kWp * (1 + 1e-3), kHs, kTp, lambda, 0.0, 0.0, 1.0), s);
+  }
+  EXPECT_EQ(OchiHubbleDensity(0.0, kHs, kTp, 2.0, 1.0, 5.0, 1.0), 0.0);
+}
+
+// ---- Tabulated spectrum ------------------------------------------------------------------------
+
+TEST(TabulatedSpectrum, LinearBetweenRowsZeroOutsideTrapezoidIntegral) {
+  const TabulatedSpectrum t({0.5, 1.0, 1.5, 3.0}, {0.0, 2.0, 1.0, 0.0});
+  EXPECT_EQ(t(0.5), 0.0);
+  EXPECT_EQ(t(1.0), 2.0);
+  EXPECT_EQ(t(3.0), 0.0);
+  EXPECT_DOUBLE_EQ(t(0.75), 1.0);
+  EXPECT_DOUBLE_EQ(t(1.25), 1.5);
+  EXPECT_DOUBLE_EQ(t(2.25), 0.5);
+  EXPECT_EQ(t(0.49), 0.0);
+  EXPECT_EQ(t(3.01), 0.0);
+  // Areas of the triangles and trapezoids by hand: 0.5·0.5·2 + 0.5·(2+1)·0.5 + 0.5·1.5·1 = 1.0 + 0.75.
+  EXPECT_DOUBLE_EQ(t.Integral(), 0.5 + 0.75 + 0.75);
+  EXPECT_THROW(TabulatedSpectrum({1.0, 1.0}, {1.0, 1.0}), std::logic_error);
+  EXPECT_THROW(TabulatedSpectrum({1.0}, {1.0}), std::logic_error);
+}
+
+// ---- Directional spreading ---------------------------------------------------------------------
+
+// Dense trapezoid rule on a periodic integrand: spectral convergence when the periodic extension is
+// smooth, i.e. for integer s (then ~1e-13 here). For non-integer s, cos^{2s}(θ/2) has a derivative
+// singularity of order 2s at θ = ±π and the error is O(h^{2s+1}): with h = 2π/20000, ~1e-9 for
+// s = 0.5 (measured 2.1e-9), below 1e-12 for s >= 1.5.
+constexpr double kSpreadingQuadratureTol = 1e-10;
+constexpr double kSpreadingQuadratureTolHalf = 1e-8;  // s = 0.5
+constexpr int kDenseDirections = 20000;
+
+double DenseCircleIntegral(const std::function<double(double)>& f) {
+  const double h = kTwoPi / kDenseDirections;
+  double sum = 0.0;
+  for (int i = 0; i < kDenseDirections; ++i) sum += f(-std::numbers::pi + i * h);
+  return sum * h;
+}
+
+TEST(Spreading, NormalisedAndFirstMomentIsSOverSPlusOne) {
+  for (double s : {0.0, 0.5, 1.0, 2.0, 7.5, 30.0, 150.0}) {
+    const double total = DenseCircleIntegral([s](double t) { return SpreadingDensity(t, s); });
+    const double tol = s == 0.5 ? kSpreadingQuadratureTolHalf : kSpreadingQuadratureTol;
+    EXPECT_NEAR(total, 1.0, tol) << "s=" << s;
+    // ∫ D cos θ = s / (s + 1): a published property of the cos-2s form (Mitsuyasu et al. 1975).
+    const double m1 = DenseCircleIntegral([s](double t) { return SpreadingDensity(t, s) * std::cos(t); });
+    EXPECT_NEAR(m1, s / (s + 1.0), tol) << "s=" << s;
+  }
+  // Periodic in β and symmetric about β0.
+  EXPECT_DOUBLE_EQ(SpreadingDensity(0.3, 4.0), SpreadingDensity(0.3 + kTwoPi, 4.0));
+  EXPECT_DOUBLE_EQ(SpreadingDensity(0.3, 4.0), SpreadingDensity(-0.3, 4.0));
+}
+
+// Closed-form bin integrals: s = 1, D = (1 + cos θ)/(2π); s = 2, D = 1/(2π) + (2/(3π)) cos θ +
+// (1/(6π)) cos 2θ (from cos⁴(θ/2) = (3 + 4 cos θ + cos 2θ)/8 and C(2) = 4/(3π)). The composite
+// Simpson rule's error in a bin of width 2π/n with 512 intervals is ~ width · h⁴ max|D⁗| / 180:
+// measured 1.7e-12 for n = 3 (the widest bins), 1e-14 for n >= 8.
+constexpr double kBinFractionTol = 1e-11;
+
+TEST(Spreading, DirectionBinFractionsMatchClosedForms) {
+  const double pi = std::numbers::pi;
+  auto F1 = [&](double t) { return (t + std::sin(t)) / (2 * pi); };
+  auto F2 = [&](double t) { return t / (2 * pi) + 2.0 / (3 * pi) * std::sin(t) + std::sin(2 * t) / (12 * pi); };
+  for (int n : {3, 5, 8, 15}) {
+    const DirectionBins b1 = SpreadDirections(1.0, n), b2 = SpreadDirections(2.0, n);
+    ASSERT_EQ(b1.fraction.size(), static_cast<size_t>(n));
+    const double w = kTwoPi / n;
+    double sum = 0.0;
+    for (int k = 0; k < n; ++k) {
+      EXPECT_NEAR(b1.theta_rad[k], (k - 0.5 * (n - 1)) * w, 1e-15);
+      const double lo = b1.theta_rad[k] - w / 2, hi = b1.theta_rad[k] + w / 2;
+      EXPECT_NEAR(b1.fraction[k], F1(hi) - F1(lo), kBinFractionTol) << n << " " << k;
+      EXPECT_NEAR(b2.fraction[k], F2(hi) - F2(lo), kBinFractionTol) << n << " " << k;
+      sum += b2.fraction[k];
+    }
+    EXPECT_NEAR(sum, 1.0, kBinFractionTol);
+  }
+  const DirectionBins one = SpreadDirections(5.0, 1);
+  EXPECT_EQ(one.fraction, std::vector<double>{1.0});
+  EXPECT_EQ(one.theta_rad, std::vector<double>{0.0});
+}
+
+TEST(RealiseSpreadSea, EnergyWeightedDirectionsFollowTheSpreading) {
+  const SpectrumFn S = Jonswap(3.3);
+  SeaRealisationParams p;
+  p.omega_min_rad_s = 0.5 * kWp;
+  p.omega_max_rad_s = 4.0 * kWp;
+  p.components = 60;
+  p.direction_deg = 30.0;
+  p.directions = 9;
+  p.spreading_s = 2.0;
+  for (Discretisation d : {Discretisation::kEqualPeriod, Discretisation::kEqualEnergy,
+                           Discretisation::kRandomisedFrequency}) {
+    p.discretisation = d;
+    const RealisedSea r = RealiseSpreadSea(S, p);
+    const DirectionBins bins = SpreadDirections(2.0, 9);  // every bin is above the drop threshold
+    ASSERT_EQ(r.components.size(), 60u * 9u);
+    std::vector<double> energy(9, 0.0);
+    double total = 0.0;
+    for (size_t i = 0; i < r.components.size(); ++i) {
+      const size_t k = i % 9;  // direction bins inside each frequency bin
+      EXPECT_NEAR(r.components[i].direction_deg, 30.0 + bins.theta_rad[k] / kDegToRad, 1e-12);
+      const double a = 0.5 * r.components[i].height_m;
+      energy[k] += 0.5 * a * a;
+      total += 0.5 * a * a;
+      EXPECT_EQ(r.direction_fraction[i], bins.fraction[k]);
+      // a²/2 = S(ω) Δω f_k reproduced to rounding (equal energy: m0/n f_k, checked below).
+      if (d != Discretisation::kEqualEnergy) {
+        const double expected = S(r.omega_rad_s[i]) * r.bin_width_rad_s[i] * bins.fraction[k];
+        EXPECT_NEAR(0.5 * a * a, expected, kDiscreteM0Tol * expected);
+      }
+    }
+    if (d == Discretisation::kRandomisedFrequency) {
+      // Each direction of a bin has its own ω: no two components share a frequency.
+      std::vector<double> w = r.omega_rad_s;
+      std::sort(w.begin(), w.end());
+      EXPECT_EQ(std::adjacent_find(w.begin(), w.end()), w.end());
+      continue;  // its directional split is a sampled one (checked statistically in ocean_test)
+    }
+    // Equal period / equal energy: the directions of a bin share its ω, so the split is exact.
+    for (int k = 0; k < 9; ++k) EXPECT_NEAR(energy[k] / total, bins.fraction[k], kDiscreteM0Tol) << k;
+  }
+}
+
+TEST(RealiseSpreadSea, NegligibleDirectionBinsAreDropped) {
+  SeaRealisationParams p;
+  p.omega_min_rad_s = 0.5 * kWp;
+  p.omega_max_rad_s = 4.0 * kWp;
+  p.components = 10;
+  p.directions = 15;
+  p.spreading_s = 40.0;
+  const DirectionBins bins = SpreadDirections(40.0, 15);
+  int kept = 0;
+  double dropped = 0.0;
+  for (double f : bins.fraction) {
+    if (f >= kMinDirectionFraction) ++kept;
+    else dropped += f;
+  }
+  EXPECT_LT(kept, 15);
+  EXPECT_LE(dropped, 15 * kMinDirectionFraction);
+  EXPECT_EQ(RealiseSpreadSea(Jonswap(3.3), p).components.size(), static_cast<size_t>(10 * kept));
+}
+
+// ---- Equal-energy discretisation ----------------------------------------------------------------
+
+// Pierson–Moskowitz has a closed-form cumulative: ∫_0^ω S = (Hs²/16) exp(-1.25 (ωp/ω)⁴). The
+// trapezoid grid of kEqualEnergyGrid intervals over [0.5, 4] ωp integrates it to a relative 2e-8
+// (measured); inverting by linear interpolation adds ~h² S'/S: the component frequencies sit at
+// their cumulative fraction to below 1e-6.
+constexpr double kEqualEnergyTol = 1e-6;
+
+TEST(RealiseSpreadSea, EqualEnergyBinsHoldEqualEnergyAtTheirMedians) {
+  const SpectrumFn S = Jonswap(1.0);
+  const double w_lo = 0.5 * kWp, w_hi = 4.0 * kWp;
+  auto F = [](double w) { return kHs * kHs / 16.0 * std::exp(-1.25 * std::pow(kWp / w, 4)); };
+  const double m0 = F(w_hi) - F(w_lo);
+  SeaRealisationParams p;
+  p.omega_min_rad_s = w_lo;
+  p.omega_max_rad_s = w_hi;
+  p.components = 50;
+  p.discretisation = Discretisation::kEqualEnergy;
+  const RealisedSea r = RealiseSpreadSea(S, p);
+  ASSERT_EQ(r.components.size(), 50u);
+  double width = 0.0, total = 0.0;
+  for (size_t j = 0; j < 50; ++j) {
+    const double a = 0.5 * r.components[j].height_m;
+    EXPECT_NEAR(0.5 * a * a / (m0 / 50), 1.0, kEqualEnergyTol) << j;
+    EXPECT_NEAR((F(r.omega_rad_s[j]) - F(w_lo)) / m0, (j + 0.5) / 50, kEqualEnergyTol) << j;
+    if (j > 0) EXPECT_GT(r.omega_rad_s[j], r.omega_rad_s[j - 1]);
+    width += r.bin_width_rad_s[j];
+    total += 0.5 * a * a;
+  }
+  EXPECT_NEAR(width, w_hi - w_lo, 1e-12);
+  EXPECT_NEAR(total / m0, 1.0, kEqualEnergyTol);
+}
+
+TEST(ReplicateSeed, ReplicateZeroIsTheScenarioOthersDiffer) {
+  EXPECT_EQ(ReplicateSeed(42, 0), 42u);
+  EXPECT_NE(ReplicateSeed(42, 1), ReplicateSeed(42, 2));
+  EXPECT_NE(ReplicateSeed(42, 1), ReplicateSeed(43, 1));
+  EXPECT_NE(ReplicateSeed(42, 1), 42u);
 }
 
 TEST(SplitMix64, MatchesReferenceOutputsForSeedZero) {

@@ -76,6 +76,7 @@ AiryWaves::AiryWaves(double depth_m, double gravity_m_s2,
     // expm1 keeps 1 - e^{-2kh} accurate in shallow water, where it is ~2kh.
     const double one_minus_e2kh = -std::expm1(-2.0 * c.k_rad_m * depth_m);
     c.inv_one_minus_e2kh = 1.0 / one_minus_e2kh;
+    c.e_minus_2kh = std::exp(-2.0 * c.k_rad_m * depth_m);
     c.coth_kh = (2.0 - one_minus_e2kh) * c.inv_one_minus_e2kh;
     components_.push_back(c);
   }
@@ -91,6 +92,20 @@ AiryWaves::Workspace::Workspace(const AiryWaves& waves) {
     heap_.resize(n);
     cos_sin_ = std::span<double>(heap_);
   }
+}
+
+AiryWaves::Workspace::Workspace(const AiryWaves& waves, std::span<double> storage) {
+  const std::size_t n = 2 * waves.components_.size();
+  FPS_DEMAND(storage.size() >= n, "workspace storage " << storage.size() << " < " << n);
+  cos_sin_ = storage.first(n);
+}
+
+std::span<double> ThreadCosSinBuffer(std::size_t components) {
+  // One buffer per thread, grown to the largest sea seen: Kinematics is called every step by every
+  // line task, and a per-call allocation (> 32 components) would be a heap allocation per step.
+  thread_local std::vector<double> buffer;
+  if (buffer.size() < 2 * components) buffer.resize(2 * components);
+  return std::span<double>(buffer.data(), 2 * components);
 }
 
 double AiryWaves::Elevation(double x_m, double y_m, double t_s, double scale) const {
@@ -124,29 +139,9 @@ WavePoint AiryWaves::AtPoint(const Vec3& p, double t_s, double scale, Workspace&
   out.wet = true;
   if (n == 0 || scale == 0.0) return out;
 
-  const double h = depth_m_;
-  // Evaluation depth z' of the linear profiles, in [-h, 0]; `extrapolate` marks 0 < z <= η under
-  // kExtrapolation, where the profiles are continued linearly from z = 0 instead.
-  double ze = z;
   bool extrapolate = false;
-  switch (stretching_) {
-    case Stretching::kVertical:
-      ze = std::min(z, 0.0);
-      break;
-    case Stretching::kWheeler: {
-      const double denom = h + eta;
-      // A trough below the seabed (h + η <= 0) leaves no water column; any wet point is then at or
-      // below the seabed and takes its values.
-      ze = denom > 0.0 ? h * (z - eta) / denom : -h;
-      ze = std::min(ze, 0.0);  // z <= η gives ze <= 0 up to rounding
-      break;
-    }
-    case Stretching::kExtrapolation:
-      extrapolate = z > 0.0;
-      break;
-  }
-  ze = std::max(ze, -h);
-  const double zeta = ze + h;  // height above the seabed, >= 0
+  const double ze = EvaluationDepth(z, eta, &extrapolate);
+  const double zeta = ze + depth_m_;  // height above the seabed, >= 0
 
   double uh_x = 0.0, uh_y = 0.0, w = 0.0, ah_x = 0.0, ah_y = 0.0, aw = 0.0;
   for (std::size_t j = 0; j < n; ++j) {
@@ -159,11 +154,14 @@ WavePoint AiryWaves::AtPoint(const Vec3& p, double t_s, double scale, Workspace&
     } else {
       const double kz = c.k_rad_m * ze;
       if (kz < kLogDecayCutoff) break;  // sorted by k: every later component decays even more
-      const double ekz = std::exp(kz) * c.inv_one_minus_e2kh;
+      const double e_kz = std::exp(kz);
+      const double ekz = e_kz * c.inv_one_minus_e2kh;
       const double x2 = 2.0 * c.k_rad_m * zeta;
       if (x2 < kNegligibleExponent) {
-        // 1 ± e^{-x2} via expm1: S stays accurate near the seabed, and is exactly 0 on it.
-        const double em = std::expm1(-x2);  // e^{-x2} - 1
+        // 1 ± e^{-x2}, x2 = 2k(z'+h). Near the seabed (x2 < 1) by expm1, so S stays accurate there
+        // and is exactly 0 on it; above, e^{-x2} = e^{-2kh} / (e^{kz'})² costs a division instead of
+        // a second exponential and loses nothing (|e^{-x2} - 1| >= 1 - 1/e, no cancellation).
+        const double em = x2 < 1.0 ? std::expm1(-x2) : c.e_minus_2kh / (e_kz * e_kz) - 1.0;  // e^{-x2} - 1
         C = ekz * (2.0 + em);
         S = ekz * (-em);
       } else {
@@ -186,11 +184,74 @@ WavePoint AiryWaves::AtPoint(const Vec3& p, double t_s, double scale, Workspace&
   return out;
 }
 
+double AiryWaves::EvaluationDepth(double z, double eta, bool* extrapolate) const {
+  const double h = depth_m_;
+  // Evaluation depth z' of the linear profiles, in [-h, 0]; `extrapolate` marks 0 < z <= η under
+  // kExtrapolation, where the profiles are continued linearly from z = 0 instead.
+  double ze = z;
+  *extrapolate = false;
+  switch (stretching_) {
+    case Stretching::kVertical:
+      ze = std::min(z, 0.0);
+      break;
+    case Stretching::kWheeler: {
+      const double denom = h + eta;
+      // A trough below the seabed (h + η <= 0) leaves no water column; any wet point is then at or
+      // below the seabed and takes its values.
+      ze = denom > 0.0 ? h * (z - eta) / denom : -h;
+      ze = std::min(ze, 0.0);  // z <= η gives ze <= 0 up to rounding
+      break;
+    }
+    case Stretching::kExtrapolation:
+      *extrapolate = z > 0.0;
+      break;
+  }
+  return std::max(ze, -h);
+}
+
+double AiryWaves::DynamicPressure(const Vec3& p, double t_s, double scale, double density_kg_m3,
+                                  Workspace& ws) const {
+  const std::span<double> cs = ws.cos_sin();
+  const std::size_t n = components_.size();
+  double eta = 0.0;
+  for (std::size_t j = 0; j < n; ++j) {
+    const AiryComponent& c = components_[j];
+    const double ct = std::cos(c.kx_rad_m * p.x() + c.ky_rad_m * p.y() - c.omega_rad_s * t_s + c.phase_rad);
+    cs[2 * j] = ct;
+    eta += c.amplitude_m * ct;
+  }
+  eta *= scale;
+  const double z = p.z();
+  if (z > eta || n == 0 || scale == 0.0) return 0.0;
+  bool extrapolate = false;
+  const double ze = EvaluationDepth(z, eta, &extrapolate);
+  const double zeta = ze + depth_m_;
+  double sum = 0.0;  // Σ a K cos θ
+  for (std::size_t j = 0; j < n; ++j) {
+    const AiryComponent& c = components_[j];
+    const double tanh_kh = 1.0 / c.coth_kh;
+    double K;
+    if (extrapolate) {
+      K = 1.0 + c.k_rad_m * z * tanh_kh;
+    } else {
+      const double kz = c.k_rad_m * ze;
+      if (kz < kLogDecayCutoff) break;  // sorted by k, as in AtPoint
+      // K = C tanh kh with C = e^{kz'} (1 + e^{-2k(z'+h)}) / (1 - e^{-2kh}).
+      const double ekz = std::exp(kz) * c.inv_one_minus_e2kh;
+      const double x2 = 2.0 * c.k_rad_m * zeta;
+      const double C = x2 < kNegligibleExponent ? ekz * (2.0 + std::expm1(-x2)) : ekz;
+      K = C * tanh_kh;
+    }
+    sum += c.amplitude_m * K * cs[2 * j];
+  }
+  return scale * density_kg_m3 * gravity_m_s2_ * sum;
+}
+
 void AiryWaves::Kinematics(std::span<const Vec3> p, double t_s, double scale, std::span<Vec3> u,
                            std::span<Vec3> a) const {
   FPS_DEMAND(u.size() == p.size() && a.size() == p.size(),
              "p=" << p.size() << " u=" << u.size() << " a=" << a.size());
-  Workspace ws(*this);
+  Workspace ws(*this, ThreadCosSinBuffer(components_.size()));
   for (std::size_t i = 0; i < p.size(); ++i) {
     const WavePoint wp = AtPoint(p[i], t_s, scale, ws);
     u[i] = wp.u;

@@ -46,6 +46,7 @@ struct AiryComponent {
   // which never overflows (e^{kz} <= 1 below the mean level) unlike cosh/sinh at large kh.
   double inv_one_minus_e2kh = 1.0;
   double coth_kh = 1.0;         // C(0) = coth(kh); slope of S at z = 0 is k coth(kh)
+  double e_minus_2kh = 0.0;     // e^{-2kh}
 };
 
 // Kinematics at one point: already scaled by the wave scale factor.
@@ -55,6 +56,11 @@ struct WavePoint {
   double eta_m = 0.0;     // total (scaled) elevation above the point's (x, y)
   bool wet = false;       // false: the point is above the instantaneous surface; u = a = 0
 };
+
+// A per-thread buffer of 2 × components doubles for AiryWaves::Workspace, grown on first need and
+// then reused (valid until the same thread asks again for a larger one). For kernels called every
+// step: Ocean::Kinematics and AiryWaves::Kinematics use it; one Workspace per thread at a time.
+std::span<double> ThreadCosSinBuffer(std::size_t components);
 
 class AiryWaves {
  public:
@@ -74,6 +80,8 @@ class AiryWaves {
   class Workspace {
    public:
     explicit Workspace(const AiryWaves& waves);
+    // Over caller storage of at least 2 × (number of components) doubles: never allocates.
+    Workspace(const AiryWaves& waves, std::span<double> storage);
     Workspace(const Workspace&) = delete;  // cos_sin_ may point into inline_
     Workspace& operator=(const Workspace&) = delete;
     std::span<double> cos_sin() { return cos_sin_; }
@@ -101,7 +109,16 @@ class AiryWaves {
   // Points below the seabed (z < -h, e.g. a penetrating line node) take the seabed values.
   WavePoint AtPoint(const Vec3& p, double t_s, double scale, Workspace& ws) const;
 
-  // AtPoint over a span; u, a, p of equal sizes.
+  // Dynamic pressure of linear theory [Pa] at p (the total pressure is -ρ g z + p_d):
+  //   p_d = ρ g Σ_j a_j K_j(z') cos θ_j,   K = cosh k(z'+h) / cosh kh = C(z') tanh kh,
+  // at the same evaluation depth z' as the kinematics (see AtPoint), continued linearly above z = 0
+  // for kExtrapolation (K(0) = 1, K'(0) = k tanh kh). At z' = 0 it is ρ g η: the instantaneous
+  // surface is isobaric (p = 0) exactly where the stretching maps it to z' = 0 (Wheeler everywhere,
+  // vertical stretching in crests). Dry points (z > η) give 0. Everything is multiplied by scale.
+  double DynamicPressure(const Vec3& p, double t_s, double scale, double density_kg_m3, Workspace& ws) const;
+
+  // AtPoint over a span; u, a, p of equal sizes. The cos/sin workspace is a per-thread buffer that
+  // grows once (no allocation per call once a thread has seen this many components).
   void Kinematics(std::span<const Vec3> p, double t_s, double scale, std::span<Vec3> u,
                   std::span<Vec3> a) const;
 
@@ -112,6 +129,10 @@ class AiryWaves {
   bool empty() const { return components_.empty(); }
 
  private:
+  // Evaluation depth z' in [-h, 0] of a wet point at z under total elevation eta (see AtPoint);
+  // *extrapolate is set for kExtrapolation with z > 0 (profiles continued linearly from z = 0).
+  double EvaluationDepth(double z, double eta, bool* extrapolate) const;
+
   double depth_m_;
   double gravity_m_s2_;
   Stretching stretching_;

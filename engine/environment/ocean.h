@@ -1,5 +1,6 @@
 #pragma once
-// The sea of a scenario: Airy waves plus a depth-varying current, behind the FluidField interface.
+// The sea of a scenario: Airy waves (regular components plus realised irregular sea states) and a
+// depth-varying current, behind the FluidField interface.
 #include <span>
 
 #include "engine/environment/airy_waves.h"
@@ -11,26 +12,40 @@ namespace fps::engine {
 
 class Ocean final : public FluidField {
  public:
-  // Depth, gravity, wave components, stretching and current table from the spec (already validated
-  // by the loader; violations here are FPS_DEMAND failures).
+  // Depth, gravity, stretching and current table from the spec (already validated by the loader;
+  // violations here are FPS_DEMAND failures). The wave components are EnvironmentWaveComponents(spec):
+  // the regular components, then every sea state realised with its own seed (deterministic).
   explicit Ocean(const EnvironmentSpec& spec);
 
-  // Wet points (z <= scale.waves · η): u = wave velocity (scaled by scale.waves) + current at the
-  // point's depth (scaled by scale.current), added vectorially; a = wave acceleration only (the
-  // current is steady). Dry points: u = a = 0. Waves and current do not interact (periods are
-  // absolute, no Doppler shift). See AiryWaves::AtPoint for the stretching conventions.
+  // Wet points (z <= scale.waves · η): u = wave velocity (scaled by scale.waves) + current (scaled by
+  // scale.current), added vectorially; a = wave acceleration only (the current is steady). The
+  // current table is read at the depth d below the surface chosen by spec.current_reference:
+  //   kInstantaneousSurface: d = η - z with η the (scaled) elevation above the point (the paper's
+  //                           convention: the profile moves up and down with the waves);
+  //   kMeanLevel:            d = -z.
+  // Dry points: u = a = 0. Waves and current do not interact (periods are absolute, no Doppler
+  // shift). See AiryWaves::AtPoint for the stretching conventions.
   void Kinematics(std::span<const Vec3> p, double t_s, FieldScale scale, std::span<Vec3> u,
                   std::span<Vec3> a) const override;
 
   double Elevation(double x_m, double y_m, double t_s, FieldScale scale) const override;
 
+  // Dynamic wave pressure [Pa] at p (AiryWaves::DynamicPressure with the water density), scaled by
+  // scale.waves. Allocates its workspace when the sea has more than 32 components: not for a hot loop
+  // (use waves().DynamicPressure with a reused Workspace there).
+  double DynamicPressure(const Vec3& p, double t_s, FieldScale scale) const;
+
   const AiryWaves& waves() const { return waves_; }
   const CurrentProfile& current() const { return current_; }
+  CurrentReference current_reference() const { return current_reference_; }
   double depth_m() const { return waves_.depth_m(); }
+  double density_kg_m3() const { return density_kg_m3_; }
 
  private:
   AiryWaves waves_;
   CurrentProfile current_;
+  CurrentReference current_reference_;
+  double density_kg_m3_;
 };
 
 }  // namespace fps::engine

@@ -2,11 +2,13 @@
 // The scenario data model: what a user's YAML file says, with every default filled in. Plain structs;
 // the loader (scenario_loader.h) validates the file and builds one of these, the expanded writer
 // writes it back out with all defaults (scenario.expanded.yaml). SI units; angles in *_deg fields.
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "engine/core/types.h"
+#include "engine/io/hull_spec.h"
 
 namespace fps::engine {
 
@@ -42,14 +44,84 @@ struct WaveComponentSpec {
   double phase_deg = 0.0;      // eta = (H/2) cos(k.x - w t + phase)
 };
 
+// Depth at which the current table is read for a point at elevation z: below the instantaneous
+// surface, d = eta - z (the reference paper's convention, §4.1: the profile moves with the waves), or
+// below the mean level, d = -z.
+enum class CurrentReference { kInstantaneousSurface, kMeanLevel };
+
+enum class SpectrumType { kJonswap, kPiersonMoskowitz, kOchiHubble, kTable };
+
+// How [omega_min, omega_max] is cut into frequency bins, one component per bin (and direction).
+enum class Discretisation {
+  // The paper's equal period intervals: the period range [2π/omega_max, 2π/omega_min] is cut into n
+  // equal intervals; the component sits at the interval's mid-period, ω_j = 2π / T_mid, and its bin
+  // is the interval mapped to ω, Δω_j = 2π/T_lo - 2π/T_hi. Deterministic frequencies, locally almost
+  // evenly spaced, so the record nearly repeats after about 2π/Δω at the peak.
+  kEqualPeriod,
+  // Equal frequency bins Δω = (omega_max - omega_min)/n, each component's ω drawn uniformly inside
+  // its bin: the frequencies are incommensurate, so the record does not repeat.
+  kRandomisedFrequency,
+  // Bins of equal energy m0/n (edges from the cumulative spectrum); the component sits at the bin's
+  // energy median. Unevenly spaced frequencies: no repetition within practical durations.
+  kEqualEnergy,
+};
+
+// One irregular sea state (a spectrum, its direction and spreading, and how it is realised).
+struct SeaStateSpec {
+  SpectrumType type = SpectrumType::kJonswap;
+  double Hs_m = 0.0;   // significant wave height (first peak for Ochi–Hubble); unused by kTable
+  double Tp_s = 0.0;   // peak period (first peak for Ochi–Hubble); unused by kTable
+  double gamma = 3.3;  // JONSWAP peak enhancement, >= 1
+  double sigma_a = 0.07, sigma_b = 0.09;  // JONSWAP widths left / right of the peak
+  double lambda = 1.0;   // Ochi–Hubble shape of the first peak (> 0; 1 = Pierson–Moskowitz shape)
+  double Hs2_m = 0.0;    // Ochi–Hubble second peak (swell or wind sea), Hs2_m >= 0
+  double Tp2_s = 0.0;
+  double lambda2 = 1.0;
+  // kTable: S(ω) [m²s/rad] at strictly increasing ω [rad/s], linear between rows, 0 outside.
+  std::vector<double> table_omega_rad_s, table_S_m2_s_rad;
+  std::string csv;  // the table's file as the user wrote it ("" = given inline or not a table)
+  double direction_deg = 0.0;  // mean direction of propagation, from +x towards +y
+  int directions = 1;          // direction bins; 1 = long-crested (no spreading)
+  double spreading_s = 0.0;    // cos^2s((β-β0)/2) spreading exponent, used when directions > 1
+  int components = 200;        // frequency bins
+  double omega_min_rad_s = 0.0;  // 0 = automatic (see ResolveOmegaRange in sea_state.h)
+  double omega_max_rad_s = 0.0;
+  Discretisation discretisation = Discretisation::kEqualPeriod;
+  uint64_t seed = 0;  // SplitMix64 seed of this sea state's draws (phases, frequencies)
+  SourceRef source;
+};
+
+enum class WindProfile { kUniform, kPowerLaw, kLogarithmic };
+enum class GustSpectrum { kNone, kApi, kNpd };
+
+// Wind: mean speed with a height profile, plus optional gusts realised from a spectrum.
+struct WindSpec {
+  double speed_m_s = 0.0;       // mean speed at reference_height_m; 0 = no wind
+  double direction_deg = 0.0;   // direction the wind blows towards, from +x towards +y
+  double reference_height_m = 10.0;
+  WindProfile profile = WindProfile::kPowerLaw;
+  double power_law_exponent = 0.12;   // U(z) = U_ref (z/z_ref)^α
+  double roughness_length_m = 1e-4;   // U(z) = U_ref ln(z/z0) / ln(z_ref/z0)
+  double air_density_kg_m3 = 1.225;
+  GustSpectrum gust = GustSpectrum::kNone;
+  double api_a = 0.025;          // API RP 2A peak-frequency factor: f_p = a U(z)/z, 0.01..0.1
+  int gust_components = 256;     // harmonics of the gust realisation
+  double gust_f_min_hz = 1e-3;   // log-spaced bins over [f_min, f_max]
+  double gust_f_max_hz = 1.0;
+  uint64_t seed = 0;
+};
+
 struct EnvironmentSpec {
   double depth_m = 100.0;
   double water_density_kg_m3 = 1025.0;
   double gravity_m_s2 = 9.81;
   SeabedSpec seabed;
   std::vector<CurrentRow> current;  // empty: no current
+  CurrentReference current_reference = CurrentReference::kInstantaneousSurface;
   Stretching stretching = Stretching::kWheeler;
   std::vector<WaveComponentSpec> waves;  // regular Airy components; empty: still water
+  std::vector<SeaStateSpec> spectra;     // irregular seas, realised into components and summed
+  WindSpec wind;
 };
 
 struct LineTypeSpec {
@@ -147,6 +219,7 @@ struct AnalysisSpec {
   StartMode start = StartMode::kStatics;
   NewtonSpec newton;
   StaticsSpec statics;
+  CouplingSpec coupling;
 };
 
 struct Scenario {
@@ -156,6 +229,7 @@ struct Scenario {
   EnvironmentSpec environment;
   std::vector<LineTypeSpec> line_types;
   std::vector<LineSpec> lines;
+  HullSpec hull;  // hull.present == false: lines only, tops prescribed
   AnalysisSpec analysis;
 
   const LineTypeSpec* FindLineType(const std::string& n) const {

@@ -1,5 +1,7 @@
 #include "engine/io/scenario_loader.h"
 
+#include "engine/io/hull_loader.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -10,6 +12,8 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "engine/environment/sea_state.h"
+#include "engine/environment/wind.h"
 #include "engine/io/yaml_reader.h"
 
 namespace fps::engine {
@@ -27,6 +31,23 @@ const std::vector<std::pair<std::string, Stretching>> kStretchings = {
     {"vertical", Stretching::kVertical},
     {"wheeler", Stretching::kWheeler},
     {"extrapolation", Stretching::kExtrapolation}};
+const std::vector<std::pair<std::string, CurrentReference>> kCurrentReferences = {
+    {"instantaneous_surface", CurrentReference::kInstantaneousSurface},
+    {"mean_level", CurrentReference::kMeanLevel}};
+const std::vector<std::pair<std::string, SpectrumType>> kSpectrumTypes = {
+    {"jonswap", SpectrumType::kJonswap},
+    {"pierson_moskowitz", SpectrumType::kPiersonMoskowitz},
+    {"ochi_hubble", SpectrumType::kOchiHubble},
+    {"table", SpectrumType::kTable}};
+const std::vector<std::pair<std::string, Discretisation>> kDiscretisations = {
+    {"equal_period", Discretisation::kEqualPeriod},
+    {"randomised_frequency", Discretisation::kRandomisedFrequency},
+    {"equal_energy", Discretisation::kEqualEnergy}};
+const std::vector<std::pair<std::string, WindProfile>> kWindProfiles = {
+    {"power_law", WindProfile::kPowerLaw}, {"logarithmic", WindProfile::kLogarithmic},
+    {"uniform", WindProfile::kUniform}};
+const std::vector<std::pair<std::string, GustSpectrum>> kGustSpectra = {
+    {"none", GustSpectrum::kNone}, {"api", GustSpectrum::kApi}, {"npd", GustSpectrum::kNpd}};
 const std::vector<std::pair<std::string, MotionDof>> kDofs = {
     {"x", MotionDof::kX}, {"y", MotionDof::kY}, {"z", MotionDof::kZ}};
 const std::vector<std::pair<std::string, IntegratorKind>> kIntegrators = {
@@ -70,8 +91,10 @@ class Loader {
     // gravity convert a submerged weight into a buoyancy diameter).
     LoadLineTypes(r.Child("line_types"));
     LoadLines(r.Child("lines"));
+    LoadHullSection(sink_, r.Child("hull"), s_.environment, s_.hull);
     LoadAnalysis(r.Child("analysis"));
     r.Finish();
+    CheckHullAndCoupling(sink_, s_);
     return std::move(s_);
   }
 
@@ -96,12 +119,24 @@ class Loader {
       b.Finish();
     }
 
-    const YAML::Node current = e.Child("current");
-    if (ExpectSequence(sink_, current, "environment.current")) {
+    // environment.current is either the list of rows, or {reference:, profile: [rows]}.
+    // (YAML::Node's operator= writes into the node it refers to; reset() rebinds.)
+    const YAML::Node current_node = e.Child("current");
+    YAML::Node current;
+    current.reset(current_node);
+    std::string rows_path = "environment.current";
+    if (current_node.IsMap()) {
+      MapReader cm(sink_, current_node, rows_path);
+      cm.ReadChoice("reference", env.current_reference, kCurrentReferences);
+      current.reset(cm.Child("profile"));
+      rows_path = cm.PathOf("profile");
+      cm.Finish();
+    }
+    if (ExpectSequence(sink_, current, rows_path)) {
       double prev_depth = -1.0;
       bool prev_ok = false;
       for (size_t i = 0; i < current.size(); ++i) {
-        const std::string path = Index("environment.current", i);
+        const std::string path = Index(rows_path, i);
         MapReader c(sink_, current[i], path);
         CurrentRow row;
         const bool d_ok = c.ReadDouble("depth_m", row.depth_m, Need::kRequired, Range::NonNegative());
@@ -139,9 +174,256 @@ class Loader {
           env.waves.push_back(wc);
         }
       }
+      const YAML::Node seas = w.Child("spectra");
+      if (ExpectSequence(sink_, seas, w.PathOf("spectra")))
+        for (size_t i = 0; i < seas.size(); ++i)
+          env.spectra.push_back(LoadSeaState(seas[i], Index(w.PathOf("spectra"), i), i));
       w.Finish();
     }
+    LoadWind(e.Child("wind"), env.wind);
     e.Finish();
+  }
+
+  // A seed: a whole number in [0, 2^64 - 1] (written in decimal). yaml-cpp's own conversion accepts
+  // signs and wraps, so the digits are checked here.
+  bool ReadSeed(MapReader& m, const std::string& key, uint64_t& out) {
+    const YAML::Node n = m.Child(key);
+    if (!n.IsDefined()) return false;
+    const std::string why = "expected a whole number in [0, 18446744073709551615], got " + Describe(n);
+    if (!n.IsScalar() || n.Scalar().empty() || n.Scalar().size() > 20) {
+      sink_.Add(m.PathOf(key), n.Mark(), why);
+      return false;
+    }
+    uint64_t v = 0;
+    for (char ch : n.Scalar()) {
+      const uint64_t d = static_cast<uint64_t>(ch - '0');
+      if (ch < '0' || ch > '9' || v > (UINT64_MAX - d) / 10) {
+        sink_.Add(m.PathOf(key), n.Mark(), why);
+        return false;
+      }
+      v = v * 10 + d;
+    }
+    out = v;
+    return true;
+  }
+
+  // One entry of environment.waves.spectra. Keys that the chosen type does not use are errors (so a
+  // JONSWAP gamma left on a Pierson–Moskowitz sea is not silently ignored).
+  SeaStateSpec LoadSeaState(const YAML::Node& node, const std::string& path, size_t index) {
+    MapReader m(sink_, node, path);
+    SeaStateSpec sea;
+    sea.source = {path, LineOf(m.mark())};
+    sea.seed = index;  // default: the sea state's position in the list (see scenarios/README.md)
+    const bool type_ok = m.ReadChoice("type", sea.type, kSpectrumTypes, Need::kRequired);
+    const std::string type_word = type_ok ? WordOf(sea.type, kSpectrumTypes) : "";
+    auto not_used = [&](std::initializer_list<const char*> keys) {
+      for (const char* k : keys)
+        if (m.Has(k)) sink_.Add(m.PathOf(k), m.MarkOf(k), "not used by type " + type_word);
+    };
+    bool params_ok = type_ok;
+    if (!type_ok)  // without a type no key can be judged: accept them all rather than cascade errors
+      for (const char* k : {"Hs_m", "Tp_s", "gamma", "sigma_a", "sigma_b", "lambda", "Hs2_m", "Tp2_s", "lambda2",
+                            "csv", "table"})
+        m.Has(k);
+    if (type_ok && sea.type != SpectrumType::kTable) {
+      params_ok &= m.ReadDouble("Hs_m", sea.Hs_m, Need::kRequired, Range::Positive());
+      params_ok &= m.ReadDouble("Tp_s", sea.Tp_s, Need::kRequired, Range::Positive());
+      not_used({"csv", "table"});
+    }
+    if (type_ok && sea.type == SpectrumType::kJonswap) {
+      params_ok &= ValidOrAbsent(m, "gamma", m.ReadDouble("gamma", sea.gamma, Need::kOptional, Range::AtLeast(1.0, ">= 1")));
+      params_ok &= ValidOrAbsent(m, "sigma_a", m.ReadDouble("sigma_a", sea.sigma_a, Need::kOptional, Range::Positive()));
+      params_ok &= ValidOrAbsent(m, "sigma_b", m.ReadDouble("sigma_b", sea.sigma_b, Need::kOptional, Range::Positive()));
+    } else if (type_ok) {
+      not_used({"gamma", "sigma_a", "sigma_b"});
+    }
+    if (type_ok && sea.type == SpectrumType::kOchiHubble) {
+      params_ok &= ValidOrAbsent(m, "lambda", m.ReadDouble("lambda", sea.lambda, Need::kOptional, Range::Positive()));
+      const bool h2 = m.ReadDouble("Hs2_m", sea.Hs2_m, Need::kOptional, Range::NonNegative());
+      params_ok &= ValidOrAbsent(m, "Hs2_m", h2);
+      params_ok &= ValidOrAbsent(m, "lambda2", m.ReadDouble("lambda2", sea.lambda2, Need::kOptional, Range::Positive()));
+      if (sea.Hs2_m > 0.0)
+        params_ok &= m.ReadDouble("Tp2_s", sea.Tp2_s, Need::kRequired, Range::Positive());
+      else if (m.Has("Tp2_s"))
+        params_ok &= ValidOrAbsent(m, "Tp2_s", m.ReadDouble("Tp2_s", sea.Tp2_s, Need::kOptional, Range::Positive()));
+    } else if (type_ok) {
+      not_used({"lambda", "Hs2_m", "Tp2_s", "lambda2"});
+    }
+    if (type_ok && sea.type == SpectrumType::kTable) {
+      not_used({"Hs_m", "Tp_s"});
+      const bool has_csv = m.Has("csv"), has_table = m.Has("table");
+      if (has_csv == has_table) {
+        sink_.Add(path, m.mark(), has_csv ? "give csv or table, not both" : "type table needs csv or table");
+        params_ok = false;
+      } else if (has_csv) {
+        params_ok &= m.ReadString("csv", sea.csv) && LoadSpectrumCsv(sea, m.PathOf("csv"), m.MarkOf("csv"));
+      } else {
+        params_ok &= LoadSpectrumRows(m.Child("table"), m.PathOf("table"), sea);
+      }
+    }
+    m.ReadDouble("direction_deg", sea.direction_deg);
+    const bool dirs_ok = m.ReadInt("directions", sea.directions, Need::kOptional, Range::AtLeast(1, ">= 1"));
+    if (sea.directions > 1)
+      m.ReadDouble("spreading_s", sea.spreading_s, Need::kRequired, Range::NonNegative());
+    else if (ValidOrAbsent(m, "directions", dirs_ok) && m.Has("spreading_s"))
+      sink_.Add(m.PathOf("spreading_s"), m.MarkOf("spreading_s"),
+                "not used with directions: 1 (a long-crested sea); give directions > 1 to spread");
+    m.ReadInt("components", sea.components, Need::kOptional, Range::AtLeast(1, ">= 1"));
+    const bool lo_given = m.Has("omega_min_rad_s"), hi_given = m.Has("omega_max_rad_s");
+    const bool lo_ok = m.ReadDouble("omega_min_rad_s", sea.omega_min_rad_s, Need::kOptional, Range::Positive());
+    const bool hi_ok = m.ReadDouble("omega_max_rad_s", sea.omega_max_rad_s, Need::kOptional, Range::Positive());
+    m.ReadChoice("discretisation", sea.discretisation, kDiscretisations);
+    ReadSeed(m, "seed", sea.seed);
+    m.Finish();
+    // Fill the automatic frequency range so the expanded scenario shows what is realised.
+    if (params_ok && ValidOrAbsent(m, "omega_min_rad_s", lo_ok) && ValidOrAbsent(m, "omega_max_rad_s", hi_ok)) {
+      const auto [lo, hi] = ResolveOmegaRange(sea);
+      if (lo >= hi)
+        sink_.Add(m.PathOf(hi_given || !lo_given ? "omega_max_rad_s" : "omega_min_rad_s"),
+                  m.MarkOf(hi_given || !lo_given ? "omega_max_rad_s" : "omega_min_rad_s"),
+                  "the frequency range is empty: omega_min_rad_s = " + Num(lo) + (lo_given ? "" : " (automatic)") +
+                      " >= omega_max_rad_s = " + Num(hi) + (hi_given ? "" : " (automatic)"));
+      sea.omega_min_rad_s = lo;
+      sea.omega_max_rad_s = hi;
+      if (sea.type == SpectrumType::kTable && lo < hi && SeaStateTargetM0(sea) <= 0.0)
+        sink_.Add(path, m.mark(), "the spectrum table has no energy (every S is 0)");
+    }
+    return sea;
+  }
+
+  // Inline spectrum rows: a list of [omega_rad_s, S_m2_s_rad] pairs.
+  bool LoadSpectrumRows(const YAML::Node& rows, const std::string& path, SeaStateSpec& sea) {
+    if (!ExpectSequence(sink_, rows, path)) return false;
+    bool ok = true;
+    for (size_t i = 0; i < rows.size(); ++i) {
+      const YAML::Node r = rows[i];
+      double v[2] = {0.0, 0.0};
+      std::string why;
+      if (!r.IsSequence() || r.size() != 2 || !ScalarToDouble(r[0], v[0], why) || !ScalarToDouble(r[1], v[1], why)) {
+        sink_.Add(Index(path, i), r.Mark(), "expected [omega_rad_s, S_m2_s_rad], got " + Describe(r));
+        ok = false;
+        continue;
+      }
+      ok &= CheckSpectrumRow(sea, v[0], v[1], [&](const std::string& msg) { sink_.Add(Index(path, i), r.Mark(), msg); });
+    }
+    // Too few rows is only news when every row was readable.
+    return ok && CheckSpectrumRowCount(sea, [&](const std::string& msg) { sink_.Add(path, rows.Mark(), msg); });
+  }
+
+  // Appends a row if it is valid: omega >= 0 and strictly increasing, S >= 0.
+  template <class Report>
+  bool CheckSpectrumRow(SeaStateSpec& sea, double w, double S, Report report) {
+    bool ok = true;
+    if (w < 0.0) {
+      report("omega_rad_s must be >= 0, got " + Num(w));
+      ok = false;
+    } else if (!sea.table_omega_rad_s.empty() && w <= sea.table_omega_rad_s.back()) {
+      report("omega_rad_s must be strictly increasing: " + Num(w) + " follows " + Num(sea.table_omega_rad_s.back()));
+      ok = false;
+    }
+    if (S < 0.0) {
+      report("S_m2_s_rad must be >= 0, got " + Num(S));
+      ok = false;
+    }
+    if (ok) {
+      sea.table_omega_rad_s.push_back(w);
+      sea.table_S_m2_s_rad.push_back(S);
+    }
+    return ok;
+  }
+
+  template <class Report>
+  bool CheckSpectrumRowCount(const SeaStateSpec& sea, Report report) {
+    if (sea.table_omega_rad_s.size() >= 2) return true;
+    report("a spectrum table needs at least 2 rows to interpolate, got " + std::to_string(sea.table_omega_rad_s.size()));
+    return false;
+  }
+
+  // CSV with header omega_rad_s,S_m2_s_rad; problems name the CSV file and its line.
+  bool LoadSpectrumCsv(SeaStateSpec& sea, const std::string& path, const YAML::Mark& mark) {
+    fs::path p(sea.csv);
+    if (p.is_relative() && !base_dir_.empty()) p = fs::path(base_dir_) / p;
+    p = p.lexically_normal();
+    const std::string shown = p.string();
+    std::ifstream in(p);
+    if (!in) {
+      sink_.Add(path, mark, "cannot open spectrum table '" + sea.csv + "' (looked for " + shown + ")");
+      return false;
+    }
+    int n_problems = 0;
+    auto problem = [&](int line_no, const std::string& msg) {
+      if (++n_problems <= kMaxCsvProblems) sink_.Add(InputProblem{path, msg, shown, line_no});
+    };
+    std::string text;
+    int line_no = 0;
+    bool have_header = false;
+    while (std::getline(in, text)) {
+      ++line_no;
+      if (!text.empty() && text.back() == '\r') text.pop_back();
+      std::vector<std::string> cells;
+      std::stringstream ss(text);
+      std::string cell;
+      while (std::getline(ss, cell, ',')) {
+        const auto b = cell.find_first_not_of(" \t");
+        const auto e = cell.find_last_not_of(" \t");
+        cells.push_back(b == std::string::npos ? "" : cell.substr(b, e - b + 1));
+      }
+      if (!text.empty() && text.back() == ',') cells.push_back("");
+      const bool blank = cells.empty() || (cells.size() == 1 && cells[0].empty());
+      if (blank || cells[0].rfind("#", 0) == 0) continue;
+      if (!have_header) {
+        have_header = true;
+        if (cells != std::vector<std::string>{"omega_rad_s", "S_m2_s_rad"}) {
+          problem(line_no, "header must be 'omega_rad_s,S_m2_s_rad', got '" + text + "'");
+          return false;
+        }
+        continue;
+      }
+      double v[2];
+      if (cells.size() != 2) {
+        problem(line_no, "expected 2 values (omega_rad_s,S_m2_s_rad), got " + std::to_string(cells.size()));
+        continue;
+      }
+      bool good = true;
+      for (int k = 0; k < 2; ++k)
+        if (!TextToDouble(cells[k], v[k])) {
+          problem(line_no, "column " + std::to_string(k + 1) + ": expected a number, got '" + cells[k] + "'");
+          good = false;
+        }
+      if (good) CheckSpectrumRow(sea, v[0], v[1], [&](const std::string& msg) { problem(line_no, msg); });
+    }
+    if (n_problems > kMaxCsvProblems)
+      sink_.Add(InputProblem{path, std::to_string(n_problems - kMaxCsvProblems) + " further problem(s) not shown", shown, 0});
+    if (!have_header) {
+      sink_.Add(InputProblem{path, "empty table: expected the header omega_rad_s,S_m2_s_rad", shown, 0});
+      return false;
+    }
+    if (n_problems > 0) return false;
+    return CheckSpectrumRowCount(sea, [&](const std::string& msg) { sink_.Add(InputProblem{path, msg, shown, line_no}); });
+  }
+
+  void LoadWind(const YAML::Node& node, WindSpec& wind) {
+    MapReader m(sink_, node, "environment.wind");
+    m.ReadDouble("speed_m_s", wind.speed_m_s, Need::kOptional, Range::NonNegative());
+    m.ReadDouble("direction_deg", wind.direction_deg);
+    m.ReadDouble("reference_height_m", wind.reference_height_m, Need::kOptional, Range::AtLeast(kMinWindHeight_m, ">= 1"));
+    m.ReadChoice("profile", wind.profile, kWindProfiles);
+    m.ReadDouble("power_law_exponent", wind.power_law_exponent, Need::kOptional, Range::Closed(0.0, 1.0, "in [0, 1]"));
+    // z0 below the lowest height the profile is evaluated at, so ln(z/z0) > 0 there.
+    m.ReadDouble("roughness_length_m", wind.roughness_length_m, Need::kOptional,
+                 Range{0.0, kMinWindHeight_m, true, true, "in (0, 1)"});
+    m.ReadDouble("air_density_kg_m3", wind.air_density_kg_m3, Need::kOptional, Range::Positive());
+    m.ReadChoice("gust", wind.gust, kGustSpectra);
+    // API RP 2A's range for a.
+    m.ReadDouble("api_a", wind.api_a, Need::kOptional, Range::Closed(0.01, 0.1, "in [0.01, 0.1]"));
+    m.ReadInt("gust_components", wind.gust_components, Need::kOptional, Range::AtLeast(1, ">= 1"));
+    const bool lo_ok = ValidOrAbsent(m, "gust_f_min_hz", m.ReadDouble("gust_f_min_hz", wind.gust_f_min_hz, Need::kOptional, Range::Positive()));
+    const bool hi_ok = ValidOrAbsent(m, "gust_f_max_hz", m.ReadDouble("gust_f_max_hz", wind.gust_f_max_hz, Need::kOptional, Range::Positive()));
+    if (lo_ok && hi_ok && wind.gust_f_max_hz <= wind.gust_f_min_hz)
+      sink_.Add(m.PathOf("gust_f_max_hz"), m.MarkOf("gust_f_max_hz"),
+                "must be > gust_f_min_hz = " + Num(wind.gust_f_min_hz) + ", got " + Num(wind.gust_f_max_hz));
+    ReadSeed(m, "seed", wind.seed);
+    m.Finish();
   }
 
   void LoadLineTypes(const YAML::Node& list) {
@@ -460,6 +742,7 @@ class Loader {
       st.ReadInt("load_steps", sp.load_steps, Need::kOptional, Range::AtLeast(1, ">= 1"));
       st.Finish();
     }
+    LoadCouplingSection(sink_, a.Child("coupling"), an.coupling);
     a.Finish();
   }
 
@@ -551,9 +834,11 @@ std::string ExpandedScenarioYaml(const Scenario& s) {
   o << "    damping_Pa_s_per_m: " << Num(env.seabed.damping_Pa_s_per_m) << "\n";
   o << "    friction_coefficient: " << Num(env.seabed.friction_coefficient) << "\n";
   o << "    friction_velocity_m_s: " << Num(env.seabed.friction_velocity_m_s) << "\n";
-  o << "  current:" << (env.current.empty() ? " []" : "") << "\n";
+  o << "  current:\n";
+  o << "    reference: " << WordOf(env.current_reference, kCurrentReferences) << "\n";
+  o << "    profile:" << (env.current.empty() ? " []" : "") << "\n";
   for (const auto& c : env.current)
-    o << "    - {depth_m: " << Num(c.depth_m) << ", speed_m_s: " << Num(c.speed_m_s)
+    o << "      - {depth_m: " << Num(c.depth_m) << ", speed_m_s: " << Num(c.speed_m_s)
       << ", direction_deg: " << Num(c.direction_deg) << "}\n";
   o << "  waves:\n";
   o << "    stretching: " << WordOf(env.stretching, kStretchings) << "\n";
@@ -561,6 +846,51 @@ std::string ExpandedScenarioYaml(const Scenario& s) {
   for (const auto& w : env.waves)
     o << "      - {height_m: " << Num(w.height_m) << ", period_s: " << Num(w.period_s)
       << ", direction_deg: " << Num(w.direction_deg) << ", phase_deg: " << Num(w.phase_deg) << "}\n";
+  // Sea states with only the keys their type uses, the automatic frequency range resolved, and a
+  // table inline (whether it came from a CSV file or not): the expanded file needs no other file,
+  // and its hash covers the table's values.
+  o << "    spectra:" << (env.spectra.empty() ? " []" : "") << "\n";
+  for (const auto& sea : env.spectra) {
+    o << "      - type: " << WordOf(sea.type, kSpectrumTypes) << "\n";
+    if (sea.type != SpectrumType::kTable)
+      o << "        Hs_m: " << Num(sea.Hs_m) << "\n        Tp_s: " << Num(sea.Tp_s) << "\n";
+    if (sea.type == SpectrumType::kJonswap)
+      o << "        gamma: " << Num(sea.gamma) << "\n        sigma_a: " << Num(sea.sigma_a)
+        << "\n        sigma_b: " << Num(sea.sigma_b) << "\n";
+    if (sea.type == SpectrumType::kOchiHubble) {
+      o << "        lambda: " << Num(sea.lambda) << "\n        Hs2_m: " << Num(sea.Hs2_m) << "\n";
+      if (sea.Hs2_m > 0.0 || sea.Tp2_s > 0.0) o << "        Tp2_s: " << Num(sea.Tp2_s) << "\n";
+      o << "        lambda2: " << Num(sea.lambda2) << "\n";
+    }
+    if (sea.type == SpectrumType::kTable) {
+      o << "        table:\n";
+      for (std::size_t i = 0; i < sea.table_omega_rad_s.size(); ++i)
+        o << "          - [" << Num(sea.table_omega_rad_s[i]) << ", " << Num(sea.table_S_m2_s_rad[i]) << "]\n";
+    }
+    o << "        direction_deg: " << Num(sea.direction_deg) << "\n";
+    o << "        directions: " << sea.directions << "\n";
+    if (sea.directions > 1) o << "        spreading_s: " << Num(sea.spreading_s) << "\n";
+    o << "        components: " << sea.components << "\n";
+    o << "        omega_min_rad_s: " << Num(sea.omega_min_rad_s) << "\n";
+    o << "        omega_max_rad_s: " << Num(sea.omega_max_rad_s) << "\n";
+    o << "        discretisation: " << WordOf(sea.discretisation, kDiscretisations) << "\n";
+    o << "        seed: " << sea.seed << "\n";
+  }
+  const WindSpec& wd = env.wind;
+  o << "  wind:\n";
+  o << "    speed_m_s: " << Num(wd.speed_m_s) << "\n";
+  o << "    direction_deg: " << Num(wd.direction_deg) << "\n";
+  o << "    reference_height_m: " << Num(wd.reference_height_m) << "\n";
+  o << "    profile: " << WordOf(wd.profile, kWindProfiles) << "\n";
+  o << "    power_law_exponent: " << Num(wd.power_law_exponent) << "\n";
+  o << "    roughness_length_m: " << Num(wd.roughness_length_m) << "\n";
+  o << "    air_density_kg_m3: " << Num(wd.air_density_kg_m3) << "\n";
+  o << "    gust: " << WordOf(wd.gust, kGustSpectra) << "\n";
+  o << "    api_a: " << Num(wd.api_a) << "\n";
+  o << "    gust_components: " << wd.gust_components << "\n";
+  o << "    gust_f_min_hz: " << Num(wd.gust_f_min_hz) << "\n";
+  o << "    gust_f_max_hz: " << Num(wd.gust_f_max_hz) << "\n";
+  o << "    seed: " << wd.seed << "\n";
 
   o << "line_types:" << (s.line_types.empty() ? " []" : "") << "\n";
   for (const auto& t : s.line_types) {
@@ -608,6 +938,7 @@ std::string ExpandedScenarioYaml(const Scenario& s) {
     o << "      ramp: " << Bool(m.ramp) << "\n";
   }
 
+  WriteHullYaml(o, s.hull);
   const AnalysisSpec& a = s.analysis;
   o << "analysis:\n";
   o << "  integrator:\n";
@@ -631,6 +962,7 @@ std::string ExpandedScenarioYaml(const Scenario& s) {
   o << "    max_iterations: " << a.statics.max_iterations << "\n";
   o << "    tolerance: " << Num(a.statics.tolerance) << "\n";
   o << "    load_steps: " << a.statics.load_steps << "\n";
+  WriteCouplingYaml(o, a.coupling);
   return o.str();
 }
 
