@@ -19,7 +19,10 @@ add_compile_options(-Wall -Wextra -Wpedantic -Wno-deprecated-copy)
 if(FPS_NATIVE)
   add_compile_options(-march=native)
 endif()
-# No -ffast-math: IEEE semantics keep serial and parallel runs bit-identical.
+# No -ffast-math: IEEE semantics keep serial and parallel runs bit-identical. No contraction of a*b+c
+# into fused multiply-adds either: the vectorised kernels (engine/environment/airy_kernels.h) are
+# compiled for several instruction sets, some with FMA instructions, and must give the same bits.
+add_compile_options(-ffp-contract=off)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(TBB REQUIRED)

@@ -10,6 +10,7 @@
 // Accuracy: |error| <= 2.2e-16 against the correctly rounded values over |x| < 1e5 (tested in
 // tests/fast_sincos_test.cc); results are the same on every IEEE-754 platform that does not contract
 // a*b+c into fused multiply-adds (the project's build does not enable FMA code generation).
+#include <bit>
 #include <cstdint>
 
 namespace fps::engine {
@@ -41,7 +42,9 @@ inline void FastSinCos(double x, double* s, double* c) {
                                     r2 * (-1.0 / 3628800 +
                                           r2 * (1.0 / 479001600 +
                                                 r2 * (-1.0 / 87178291200 + r2 * (1.0 / 20922789888000))))))));
-  const auto q = static_cast<int64_t>(n) & 3;  // quadrant
+  // Quadrant n mod 4 from the low mantissa bits of `shifted` = 1.5·2^52 + n (the same bits as
+  // (int64_t)n & 3, read without a float-to-int conversion so that loops over this vectorise).
+  const auto q = static_cast<int64_t>(std::bit_cast<uint64_t>(shifted) & 3u);
   const double a = (q & 1) ? cos_r : sin_r;
   const double b = (q & 1) ? sin_r : cos_r;
   *s = (q & 2) ? -a : a;             // q = 0: sin r, 1: cos r, 2: -sin r, 3: -cos r

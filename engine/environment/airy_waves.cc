@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "engine/core/error.h"
+#include "engine/core/fast_exp.h"
 #include "engine/core/fast_sincos.h"
 
 namespace fps::engine {
@@ -29,6 +30,10 @@ constexpr double kNegligibleExponent = 37.5;
 
 // ln(kDecayCutoff): a component is skipped where k z' < this.
 const double kLogDecayCutoff = std::log(AiryWaves::kDecayCutoff);
+
+// Bisections of each cut depth on [-h, 0]: 2^-40 h is below a micrometre in any ocean, far finer
+// than the depth changes that matter (the bound's e-folding length 1/k is metres or more).
+constexpr int kCutBisections = 40;
 
 }  // namespace
 
@@ -55,8 +60,12 @@ double SolveWavenumber(double omega_rad_s, double depth_m, double gravity_m_s2) 
 }
 
 AiryWaves::AiryWaves(double depth_m, double gravity_m_s2,
-                     std::span<const WaveComponentSpec> components, Stretching stretching)
-    : depth_m_(depth_m), gravity_m_s2_(gravity_m_s2), stretching_(stretching) {
+                     std::span<const WaveComponentSpec> components, Stretching stretching,
+                     double kinematics_tolerance)
+    : depth_m_(depth_m), gravity_m_s2_(gravity_m_s2), stretching_(stretching),
+      tolerance_(kinematics_tolerance) {
+  FPS_DEMAND(kinematics_tolerance >= 0.0 && kinematics_tolerance < 1.0,
+             "kinematics_tolerance=" << kinematics_tolerance);
   FPS_DEMAND(depth_m > 0.0 && std::isfinite(depth_m), "depth_m=" << depth_m);
   FPS_DEMAND(gravity_m_s2 > 0.0, "gravity_m_s2=" << gravity_m_s2);
   components_.reserve(components.size());
@@ -83,10 +92,103 @@ AiryWaves::AiryWaves(double depth_m, double gravity_m_s2,
   }
   std::stable_sort(components_.begin(), components_.end(),
                    [](const AiryComponent& l, const AiryComponent& r) { return l.k_rad_m < r.k_rad_m; });
+  for (const AiryComponent& c : components_) max_elevation_m_ += std::abs(c.amplitude_m);
+  if (tolerance_ > 0.0) ComputeCutDepths();
+  BuildSoa();
+}
+
+void AiryWaves::BuildSoa() {
+  const std::size_t n = components_.size();
+  const std::size_t m = (n + kAiryLanes - 1) / kAiryLanes * kAiryLanes;
+  soa_.count = m;
+  // Padding: zero amplitude, k = 0 (e^{k z} = 1, finite everywhere), phase 0: contributes exactly 0.
+  auto fill = [&](std::vector<double>& v, auto get, double pad) {
+    v.assign(m, pad);
+    for (std::size_t j = 0; j < n; ++j) v[j] = get(components_[j]);
+  };
+  fill(soa_.kx, [](const AiryComponent& c) { return c.kx_rad_m; }, 0.0);
+  fill(soa_.ky, [](const AiryComponent& c) { return c.ky_rad_m; }, 0.0);
+  fill(soa_.omega, [](const AiryComponent& c) { return c.omega_rad_s; }, 0.0);
+  fill(soa_.phase, [](const AiryComponent& c) { return c.phase_rad; }, 0.0);
+  fill(soa_.amp, [](const AiryComponent& c) { return c.amplitude_m; }, 0.0);
+  fill(soa_.a_omega, [](const AiryComponent& c) { return c.a_omega; }, 0.0);
+  fill(soa_.a_omega2, [](const AiryComponent& c) { return c.a_omega2; }, 0.0);
+  fill(soa_.k, [](const AiryComponent& c) { return c.k_rad_m; }, 0.0);
+  fill(soa_.inv_one_minus_e2kh, [](const AiryComponent& c) { return c.inv_one_minus_e2kh; }, 1.0);
+  fill(soa_.e_minus_2kh, [](const AiryComponent& c) { return c.e_minus_2kh; }, 0.0);
+  fill(soa_.coth_kh, [](const AiryComponent& c) { return c.coth_kh; }, 1.0);
+  fill(soa_.cos_dir, [](const AiryComponent& c) { return c.cos_dir; }, 1.0);
+  fill(soa_.sin_dir, [](const AiryComponent& c) { return c.sin_dir; }, 0.0);
+}
+
+void AiryWaves::ComputeCutDepths() {
+  // See the constructor's comment in the header: cut_depth_[j] is the highest evaluation depth at
+  // which the tail j.. is within tolerance of the surface scales, found by bisection (the tail bounds
+  // increase with z', and decrease with j, so cut_depth_ is nondecreasing and each bisection can start
+  // from the previous cut).
+  const std::size_t n = components_.size();
+  double v0 = 0.0, a0 = 0.0;
+  for (const AiryComponent& c : components_) {
+    v0 += std::abs(c.a_omega) * c.coth_kh;
+    a0 += std::abs(c.a_omega2) * c.coth_kh;
+  }
+  const double h = depth_m_;
+  auto negligible = [&](std::size_t j, double z) {
+    double v = 0.0, a = 0.0;
+    for (std::size_t i = j; i < n; ++i) {
+      const AiryComponent& c = components_[i];
+      const double g = 2.0 * std::exp(c.k_rad_m * z) * c.inv_one_minus_e2kh;
+      v += std::abs(c.a_omega) * g;
+      a += std::abs(c.a_omega2) * g;
+    }
+    return v <= tolerance_ * v0 && a <= tolerance_ * a0;
+  };
+  cut_depth_.assign(n, 0.0);
+  double lo_start = -h;
+  for (std::size_t j = 0; j < n; ++j) {
+    if (negligible(j, 0.0)) {  // this tail never matters: neither does any later one
+      for (std::size_t i = j; i < n; ++i) cut_depth_[i] = 0.0;
+      break;
+    }
+    if (!negligible(j, lo_start)) {
+      // lo_start is the seabed here (a previous cut is negligible for every later tail too): this
+      // tail matters at every depth, so component j is always evaluated.
+      cut_depth_[j] = -std::numeric_limits<double>::infinity();
+      continue;
+    }
+    double lo = lo_start, hi = 0.0;  // negligible at lo, not at hi
+    for (int it = 0; it < kCutBisections; ++it) {
+      const double mid = 0.5 * (lo + hi);
+      (negligible(j, mid) ? lo : hi) = mid;
+    }
+    cut_depth_[j] = lo;  // the negligible side: conservative
+    lo_start = lo;
+  }
+}
+
+std::size_t AiryWaves::ActiveComponents(double z_eval) const {
+  if (cut_depth_.empty()) return components_.size();
+  return static_cast<std::size_t>(std::lower_bound(cut_depth_.begin(), cut_depth_.end(), z_eval) -
+                                  cut_depth_.begin());
+}
+
+double AiryWaves::WaveZoneBottom(double scale) const {
+  constexpr double kNone = -std::numeric_limits<double>::infinity();
+  if (cut_depth_.empty() || !(cut_depth_[0] > -depth_m_)) return kNone;
+  const double eta_b = std::abs(scale) * max_elevation_m_;  // |eta| <= eta_b
+  const double h = depth_m_;
+  const double cut0 = cut_depth_[0];
+  double z_b = cut0;  // vertical stretching and extrapolation: z' = z below z = 0
+  if (stretching_ == Stretching::kWheeler) {
+    // z' = h (z - eta) / (h + eta) is largest for eta = -eta_b: z'_max = h (z + eta_b) / (h - eta_b).
+    if (eta_b >= h) return kNone;
+    z_b = cut0 * (h - eta_b) / h - eta_b;
+  }
+  return std::min(z_b, -eta_b);  // and always wet
 }
 
 AiryWaves::Workspace::Workspace(const AiryWaves& waves) {
-  const std::size_t n = 2 * waves.components_.size();
+  const std::size_t n = kWorkspacePerComponent * waves.padded_components();
   if (n <= inline_.size()) {
     cos_sin_ = std::span<double>(inline_.data(), n);
   } else {
@@ -96,20 +198,24 @@ AiryWaves::Workspace::Workspace(const AiryWaves& waves) {
 }
 
 AiryWaves::Workspace::Workspace(const AiryWaves& waves, std::span<double> storage) {
-  const std::size_t n = 2 * waves.components_.size();
+  const std::size_t n = kWorkspacePerComponent * waves.padded_components();
   FPS_DEMAND(storage.size() >= n, "workspace storage " << storage.size() << " < " << n);
   cos_sin_ = storage.first(n);
 }
 
-std::span<double> ThreadCosSinBuffer(std::size_t components) {
+std::span<double> ThreadCosSinBuffer(std::size_t doubles) {
   // One buffer per thread, grown to the largest sea seen: Kinematics is called every step by every
   // line task, and a per-call allocation (> 32 components) would be a heap allocation per step.
   thread_local std::vector<double> buffer;
-  if (buffer.size() < 2 * components) buffer.resize(2 * components);
-  return std::span<double>(buffer.data(), 2 * components);
+  if (buffer.size() < doubles) buffer.resize(doubles);
+  return std::span<double>(buffer.data(), doubles);
 }
 
 double AiryWaves::Elevation(double x_m, double y_m, double t_s, double scale) const {
+  if (tolerance_ > 0.0) {  // the fast kernel's elevation (same sum, vectorised; lane-ordered)
+    double* cs = ThreadCosSinBuffer(kWorkspacePerComponent * soa_.count).data();
+    return scale * AiryPhasesAndElevation(soa_, x_m, y_m, t_s, cs, cs + soa_.count);
+  }
   double eta = 0.0;
   for (const AiryComponent& c : components_) {
     double st, ct;
@@ -120,6 +226,7 @@ double AiryWaves::Elevation(double x_m, double y_m, double t_s, double scale) co
 }
 
 WavePoint AiryWaves::AtPoint(const Vec3& p, double t_s, double scale, Workspace& ws) const {
+  if (tolerance_ > 0.0) return AtPointFast(p, t_s, scale, ws);
   WavePoint out;
   const std::span<double> cs = ws.cos_sin();
   const std::size_t n = components_.size();
@@ -145,9 +252,10 @@ WavePoint AiryWaves::AtPoint(const Vec3& p, double t_s, double scale, Workspace&
   bool extrapolate = false;
   const double ze = EvaluationDepth(z, eta, &extrapolate);
   const double zeta = ze + depth_m_;  // height above the seabed, >= 0
+  const std::size_t n_active = ActiveComponents(extrapolate ? 0.0 : ze);
 
   double uh_x = 0.0, uh_y = 0.0, w = 0.0, ah_x = 0.0, ah_y = 0.0, aw = 0.0;
-  for (std::size_t j = 0; j < n; ++j) {
+  for (std::size_t j = 0; j < n_active; ++j) {
     const AiryComponent& c = components_[j];
     double C, S;  // cosh(k(z'+h)) / sinh(kh), sinh(k(z'+h)) / sinh(kh)
     if (extrapolate) {
@@ -184,6 +292,50 @@ WavePoint AiryWaves::AtPoint(const Vec3& p, double t_s, double scale, Workspace&
   }
   out.u = Vec3(scale * uh_x, scale * uh_y, scale * w);
   out.a = Vec3(scale * ah_x, scale * ah_y, scale * aw);
+  return out;
+}
+
+WavePoint AiryWaves::AtPointFast(const Vec3& p, double t_s, double scale, Workspace& ws) const {
+  WavePoint out;
+  const double z = p.z();
+  if (z <= WaveZoneBottom(scale)) {  // below the wave zone: nothing to add, no elevation needed
+    out.wet = true;
+    out.eta_known = false;
+    return out;
+  }
+  const std::size_t m = soa_.count;
+  double* cs = ws.cos_sin().data();
+  double* sn = cs + m;
+  const double eta = scale * AiryPhasesAndElevation(soa_, p.x(), p.y(), t_s, cs, sn);
+  out.eta_m = eta;
+  if (z > eta) return out;  // dry
+  out.wet = true;
+  if (components_.empty() || scale == 0.0) return out;
+
+  bool extrapolate = false;
+  const double ze = EvaluationDepth(z, eta, &extrapolate);
+  double sums[6] = {};
+  if (extrapolate) {
+    // C = coth kh + k z, S = 1 + k z coth kh (linear continuation above z = 0): every component.
+    for (std::size_t j = 0; j < m; ++j) {
+      const double C = soa_.coth_kh[j] + soa_.k[j] * z;
+      const double S = 1.0 + soa_.k[j] * z * soa_.coth_kh[j];
+      const double uh = soa_.a_omega[j] * C * cs[j];
+      const double ah = soa_.a_omega2[j] * C * sn[j];
+      sums[0] += uh * soa_.cos_dir[j];
+      sums[1] += uh * soa_.sin_dir[j];
+      sums[2] += soa_.a_omega[j] * S * sn[j];
+      sums[3] += ah * soa_.cos_dir[j];
+      sums[4] += ah * soa_.sin_dir[j];
+      sums[5] -= soa_.a_omega2[j] * S * cs[j];
+    }
+  } else {
+    const std::size_t active = ActiveComponents(ze);
+    const std::size_t m_active = (active + kAiryLanes - 1) / kAiryLanes * kAiryLanes;
+    AiryDepthSums(soa_, m_active, cs, sn, ze, ze + depth_m_, sn + m, sums);
+  }
+  out.u = Vec3(scale * sums[0], scale * sums[1], scale * sums[2]);
+  out.a = Vec3(scale * sums[3], scale * sums[4], scale * sums[5]);
   return out;
 }
 
@@ -255,7 +407,7 @@ void AiryWaves::Kinematics(std::span<const Vec3> p, double t_s, double scale, st
                            std::span<Vec3> a) const {
   FPS_DEMAND(u.size() == p.size() && a.size() == p.size(),
              "p=" << p.size() << " u=" << u.size() << " a=" << a.size());
-  Workspace ws(*this, ThreadCosSinBuffer(components_.size()));
+  Workspace ws(*this, ThreadCosSinBuffer(kWorkspacePerComponent * padded_components()));
   for (std::size_t i = 0; i < p.size(); ++i) {
     const WavePoint wp = AtPoint(p[i], t_s, scale, ws);
     u[i] = wp.u;

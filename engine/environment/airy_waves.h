@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "engine/core/types.h"
+#include "engine/environment/airy_kernels.h"
 #include "engine/io/scenario.h"
 
 namespace fps::engine {
@@ -55,12 +56,15 @@ struct WavePoint {
   Vec3 a = Vec3::Zero();  // m/s^2
   double eta_m = 0.0;     // total (scaled) elevation above the point's (x, y)
   bool wet = false;       // false: the point is above the instantaneous surface; u = a = 0
+  // false: the point is below the wave zone (AiryWaves::WaveZoneBottom; only with a kinematics
+  // tolerance): every component is negligible there, u = a = 0 and eta_m was not computed (0).
+  bool eta_known = true;
 };
 
-// A per-thread buffer of 2 × components doubles for AiryWaves::Workspace, grown on first need and
+// A per-thread buffer of `doubles` doubles for AiryWaves::Workspace, grown on first need and
 // then reused (valid until the same thread asks again for a larger one). For kernels called every
 // step: Ocean::Kinematics and AiryWaves::Kinematics use it; one Workspace per thread at a time.
-std::span<double> ThreadCosSinBuffer(std::size_t components);
+std::span<double> ThreadCosSinBuffer(std::size_t doubles);
 
 class AiryWaves {
  public:
@@ -72,28 +76,39 @@ class AiryWaves {
   // Components keep their meaning but are stored sorted by increasing k, so that at a given depth the
   // decayed ones form a tail and the loop stops at the first of them. Zero-height components are kept
   // (they cost time, not accuracy). Demands depth > 0, gravity > 0 and every period > 0.
+  //
+  // kinematics_tolerance (relative, >= 0; 0 = exact): the amplitude-weighted depth cut-off. At an
+  // evaluation depth z' the components from index j on are dropped when their summed bound
+  //   V_j(z') = sum_{i>=j} a_i w_i   G_i(z'),  A_j(z') = sum_{i>=j} a_i w_i^2 G_i(z'),
+  //   G_i(z') = 2 e^{k_i z'} / (1 - e^{-2 k_i h})   (>= |C_i(z')|, |S_i(z')|)
+  // is within tolerance of the surface scales V_0 = sum a_i w_i coth(k_i h), A_0 likewise with w_i^2:
+  // V_j <= tol V_0 and A_j <= tol A_0. So the velocity and acceleration dropped at any point are at
+  // most tol times the largest surface value the sea can reach. Below the wave zone (every component
+  // dropped even at the highest evaluation depth any elevation allows) a point costs nothing.
   AiryWaves(double depth_m, double gravity_m_s2, std::span<const WaveComponentSpec> components,
-            Stretching stretching);
+            Stretching stretching, double kinematics_tolerance = 0.0);
 
   // Workspace for one point's cos/sin of every component (needed twice: elevation first, then the
   // stretched kinematics). One per calling thread; reusing it across points avoids allocation.
   class Workspace {
    public:
     explicit Workspace(const AiryWaves& waves);
-    // Over caller storage of at least 2 × (number of components) doubles: never allocates.
+    // Over caller storage of at least kWorkspacePerComponent × padded_components() doubles: never
+    // allocates.
     Workspace(const AiryWaves& waves, std::span<double> storage);
     Workspace(const Workspace&) = delete;  // cos_sin_ may point into inline_
     Workspace& operator=(const Workspace&) = delete;
     std::span<double> cos_sin() { return cos_sin_; }
 
    private:
-    static constexpr std::size_t kInlineComponents = 32;  // typical regular-wave counts stay on stack
-    std::array<double, 2 * kInlineComponents> inline_{};
+    static constexpr std::size_t kInlineComponents = 16;  // typical regular-wave counts stay on stack
+    std::array<double, kAiryWorkspacePerComponent * kInlineComponents> inline_{};
     std::vector<double> heap_;
     std::span<double> cos_sin_;
   };
 
-  // Free-surface elevation at (x, y), multiplied by scale.
+  // Free-surface elevation at (x, y), multiplied by scale. (With a kinematics tolerance: by the
+  // vectorised kernel, on the calling thread's ThreadCosSinBuffer.)
   double Elevation(double x_m, double y_m, double t_s, double scale) const;
 
   // Velocity, acceleration and elevation at p; every wave quantity (η included, hence also the
@@ -122,6 +137,21 @@ class AiryWaves {
   void Kinematics(std::span<const Vec3> p, double t_s, double scale, std::span<Vec3> u,
                   std::span<Vec3> a) const;
 
+  // Bottom of the wave zone at this wave scale: every point at or below this z (global frame) is wet
+  // and has every component negligible whatever the elevation (so AtPoint returns eta_known = false).
+  // -infinity with a zero tolerance (exact kinematics everywhere) or when some component reaches the
+  // seabed.
+  double WaveZoneBottom(double scale) const;
+  // The number of leading components (sorted by k) not negligible at evaluation depth z'.
+  std::size_t ActiveComponents(double z_eval) const;
+  double kinematics_tolerance() const { return tolerance_; }
+  // sum_j a_j: no elevation exceeds it in magnitude (before scaling).
+  double max_elevation_m() const { return max_elevation_m_; }
+  // Components rounded up to a whole number of kAiryLanes (the fast kernel's arrays). A Workspace's
+  // storage needs kWorkspacePerComponent × this doubles (cos, sin and the depth loop's scratch).
+  std::size_t padded_components() const { return soa_.count; }
+  static constexpr std::size_t kWorkspacePerComponent = kAiryWorkspacePerComponent;
+
   std::span<const AiryComponent> components() const { return components_; }
   double depth_m() const { return depth_m_; }
   double gravity_m_s2() const { return gravity_m_s2_; }
@@ -132,11 +162,24 @@ class AiryWaves {
   // Evaluation depth z' in [-h, 0] of a wet point at z under total elevation eta (see AtPoint);
   // *extrapolate is set for kExtrapolation with z > 0 (profiles continued linearly from z = 0).
   double EvaluationDepth(double z, double eta, bool* extrapolate) const;
+  void ComputeCutDepths();
+  void BuildSoa();
+  // AtPoint with a kinematics tolerance: the vectorised loops of airy_kernels.h (same bits for any
+  // vector width).
+  WavePoint AtPointFast(const Vec3& p, double t_s, double scale, Workspace& ws) const;
+
+
+  AirySoa soa_;
 
   double depth_m_;
   double gravity_m_s2_;
   Stretching stretching_;
   std::vector<AiryComponent> components_;
+  double tolerance_ = 0.0;
+  double max_elevation_m_ = 0.0;
+  // cut_depth_[j]: at evaluation depths z' <= cut_depth_[j] components j.. are negligible (see the
+  // constructor); nondecreasing in j. Empty with a zero tolerance.
+  std::vector<double> cut_depth_;
 };
 
 }  // namespace fps::engine

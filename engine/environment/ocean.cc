@@ -1,12 +1,16 @@
 #include "engine/environment/ocean.h"
 
+#include <algorithm>
+#include <cmath>
+
 #include "engine/core/error.h"
 #include "engine/environment/sea_state.h"
 
 namespace fps::engine {
 
 Ocean::Ocean(const EnvironmentSpec& spec)
-    : waves_(spec.depth_m, spec.gravity_m_s2, EnvironmentWaveComponents(spec), spec.stretching),
+    : waves_(spec.depth_m, spec.gravity_m_s2, EnvironmentWaveComponents(spec), spec.stretching,
+             spec.kinematics_tolerance),
       current_(spec.current),
       current_reference_(spec.current_reference),
       density_kg_m3_(spec.water_density_kg_m3) {}
@@ -15,8 +19,15 @@ void Ocean::Kinematics(std::span<const Vec3> p, double t_s, FieldScale scale, st
                        std::span<Vec3> a) const {
   FPS_DEMAND(u.size() == p.size() && a.size() == p.size(),
              "p=" << p.size() << " u=" << u.size() << " a=" << a.size());
-  AiryWaves::Workspace ws(waves_, ThreadCosSinBuffer(waves_.components().size()));
+  AiryWaves::Workspace ws(
+      waves_, ThreadCosSinBuffer(AiryWaves::kWorkspacePerComponent * waves_.padded_components()));
   const bool moving = current_reference_ == CurrentReference::kInstantaneousSurface;
+  // With a kinematics tolerance the elevation is not computed below the wave zone (z_b), so there the
+  // current is read at the mean depth; the reference moves from the mean level to the instantaneous
+  // surface over the band z_b < z < z_b + kCurrentBlendFraction |z_b| (weight 0 to 1), keeping the
+  // current continuous in z. Exact kinematics (zero tolerance): z_b = -inf, weight 1 everywhere.
+  const double z_b = waves_.WaveZoneBottom(scale.waves);
+  const double band = kCurrentBlendFraction * std::abs(z_b);
   for (std::size_t i = 0; i < p.size(); ++i) {
     const WavePoint w = waves_.AtPoint(p[i], t_s, scale.waves, ws);
     if (!w.wet) {
@@ -24,8 +35,14 @@ void Ocean::Kinematics(std::span<const Vec3> p, double t_s, FieldScale scale, st
       a[i].setZero();
       continue;
     }
+    double shift = 0.0;  // how far the profile is moved up: weight * eta
+    if (moving && w.eta_known) {
+      const double weight =
+          std::isfinite(z_b) && band > 0.0 ? std::clamp((p[i].z() - z_b) / band, 0.0, 1.0) : 1.0;
+      shift = weight * w.eta_m;
+    }
     // CurrentProfile::Velocity takes an elevation whose depth is d = -z_eff: z - η puts d = η - z.
-    const double z_eff = moving ? p[i].z() - w.eta_m : p[i].z();
+    const double z_eff = p[i].z() - shift;
     u[i] = w.u + scale.current * current_.Velocity(z_eff);
     a[i] = w.a;
   }
@@ -36,7 +53,8 @@ double Ocean::Elevation(double x_m, double y_m, double t_s, FieldScale scale) co
 }
 
 double Ocean::DynamicPressure(const Vec3& p, double t_s, FieldScale scale) const {
-  AiryWaves::Workspace ws(waves_, ThreadCosSinBuffer(waves_.components().size()));
+  AiryWaves::Workspace ws(
+      waves_, ThreadCosSinBuffer(AiryWaves::kWorkspacePerComponent * waves_.padded_components()));
   return waves_.DynamicPressure(p, t_s, scale.waves, density_kg_m3_, ws);
 }
 

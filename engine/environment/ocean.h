@@ -12,6 +12,11 @@ namespace fps::engine {
 
 class Ocean final : public FluidField {
  public:
+  // With a kinematics tolerance (EnvironmentSpec::kinematics_tolerance > 0) the current's reference
+  // moves from the mean level (below the wave zone, where no elevation is computed) to the
+  // instantaneous surface over the lowest quarter of the wave zone's depth; see Kinematics.
+  static constexpr double kCurrentBlendFraction = 0.25;
+
   // Depth, gravity, stretching and current table from the spec (already validated by the loader;
   // violations here are FPS_DEMAND failures). The wave components are EnvironmentWaveComponents(spec):
   // the regular components, then every sea state realised with its own seed (deterministic).
@@ -23,6 +28,7 @@ class Ocean final : public FluidField {
   //   kInstantaneousSurface: d = η - z with η the (scaled) elevation above the point (the paper's
   //                           convention: the profile moves up and down with the waves);
   //   kMeanLevel:            d = -z.
+  //   (with a kinematics tolerance, blended to kMeanLevel towards the bottom of the wave zone).
   // Dry points: u = a = 0. Waves and current do not interact (periods are absolute, no Doppler
   // shift). See AiryWaves::AtPoint for the stretching conventions.
   void Kinematics(std::span<const Vec3> p, double t_s, FieldScale scale, std::span<Vec3> u,

@@ -123,6 +123,10 @@ struct EnvironmentSpec {
   std::vector<CurrentRow> current;  // empty: no current
   CurrentReference current_reference = CurrentReference::kInstantaneousSurface;
   Stretching stretching = Stretching::kWheeler;
+  // Amplitude-weighted depth cut-off of the wave kinematics (AiryWaves): components whose summed
+  // velocity and acceleration bound at a point is within this fraction of the sea's surface values
+  // are skipped, and points below the wave zone cost nothing. 0 = every component everywhere.
+  double kinematics_tolerance = 1e-6;
   std::vector<WaveComponentSpec> waves;  // regular Airy components; empty: still water
   std::vector<SeaStateSpec> spectra;     // irregular seas, realised into components and summed
   WindSpec wind;

@@ -24,6 +24,9 @@ namespace fs = std::filesystem;
 // Geometric tolerance for "on the seabed" / "at the surface": positions are typed by hand, so a
 // fairlead written as z = -1800.0000001 on an 1800 m seabed is meant to be on it.
 constexpr double kPositionTolerance_m = 1e-6;
+// Above 1 % the depth cut-off would drop kinematics an engineer would see in the loads; a larger
+// value is far more likely a typo (a percentage) than an intent.
+constexpr double kMaxKinematicsTolerance = 1e-2;
 // A bad CSV is usually bad throughout (wrong delimiter, wrong columns): the first few rows say it.
 constexpr int kMaxCsvProblems = 10;
 
@@ -164,6 +167,8 @@ class Loader {
     {
       MapReader w(sink_, e.Child("waves"), "environment.waves");
       w.ReadChoice("stretching", env.stretching, kStretchings);
+      w.ReadDouble("kinematics_tolerance", env.kinematics_tolerance, Need::kOptional,
+                   Range::Closed(0.0, kMaxKinematicsTolerance, "in [0, 0.01]"));
       const YAML::Node comps = w.Child("components");
       if (ExpectSequence(sink_, comps, w.PathOf("components"))) {
         for (size_t i = 0; i < comps.size(); ++i) {
@@ -874,6 +879,7 @@ std::string ExpandedScenarioYaml(const Scenario& s) {
       << ", direction_deg: " << Num(c.direction_deg) << "}\n";
   o << "  waves:\n";
   o << "    stretching: " << WordOf(env.stretching, kStretchings) << "\n";
+  o << "    kinematics_tolerance: " << Num(env.kinematics_tolerance) << "\n";
   o << "    components:" << (env.waves.empty() ? " []" : "") << "\n";
   for (const auto& w : env.waves)
     o << "      - {height_m: " << Num(w.height_m) << ", period_s: " << Num(w.period_s)

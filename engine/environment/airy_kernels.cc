@@ -1,0 +1,209 @@
+#include "engine/environment/airy_kernels.h"
+
+#include <atomic>
+
+#include "engine/core/fast_exp.h"
+#include "engine/core/fast_sincos.h"
+
+namespace fps::engine {
+
+namespace {
+
+constexpr std::size_t kL = kAiryLanes;
+
+// Once 2k(z+h) exceeds 54 ln 2 = 37.43, e^{-2k(z+h)} <= 2^-54 and 1 ± it rounds to exactly 1 (as in
+// airy_waves.cc).
+constexpr double kNegligibleExponent = 37.5;
+
+// The loop bodies, inlined into one function per instruction set below.
+[[gnu::always_inline]] inline double PhasesBody(const AirySoa& soa, double x, double y, double t,
+                                                double* __restrict cos_out, double* __restrict sin_out) {
+  const std::size_t m = soa.count;
+  const double* __restrict kx = soa.kx.data();
+  const double* __restrict ky = soa.ky.data();
+  const double* __restrict om = soa.omega.data();
+  const double* __restrict ph = soa.phase.data();
+  const double* __restrict amp = soa.amp.data();
+  for (std::size_t j = 0; j < m; ++j) {
+    const double theta = kx[j] * x + ky[j] * y - om[j] * t + ph[j];
+    double s, c;
+    FastSinCos(theta, &s, &c);
+    cos_out[j] = c;
+    sin_out[j] = s;
+  }
+  double acc[kL] = {};
+  for (std::size_t j0 = 0; j0 < m; j0 += kL)
+    for (std::size_t l = 0; l < kL; ++l) acc[l] += amp[j0 + l] * cos_out[j0 + l];
+  double eta = 0.0;
+  for (std::size_t l = 0; l < kL; ++l) eta += acc[l];
+  return eta;
+}
+
+[[gnu::always_inline]] inline void DepthBody(const AirySoa& soa, std::size_t m,
+                                             const double* __restrict cs, const double* __restrict sn,
+                                             double ze, double zeta, double* __restrict scratch,
+                                             double out[6]) {
+  const double* __restrict k = soa.k.data();
+  const double* __restrict inv = soa.inv_one_minus_e2kh.data();
+  const double* __restrict e2 = soa.e_minus_2kh.data();
+  const double* __restrict a1 = soa.a_omega.data();
+  const double* __restrict a2 = soa.a_omega2.data();
+  double* __restrict uh = scratch;          // a ω C cos θ
+  double* __restrict ah = scratch + m;      // a ω² C sin θ
+  double* __restrict uw = scratch + 2 * m;  // a ω S sin θ
+  double* __restrict aw = scratch + 3 * m;  // a ω² S cos θ
+  for (std::size_t j = 0; j < m; ++j) {
+    const double e_kz = FastExpNonPositive(k[j] * ze);
+    const double ekz = e_kz * inv[j];
+    const double x2 = 2.0 * k[j] * zeta;
+    const double sq = e_kz * e_kz;
+    // e^{-x2} - 1 = e^{-2kh} / e^{2kz'} - 1; -1 where negligible (or where e^{2kz'} underflows).
+    const double em = (x2 < kNegligibleExponent && sq > 0.0) ? e2[j] / sq - 1.0 : -1.0;
+    const double C = ekz * (2.0 + em);
+    const double S = ekz * (-em);
+    uh[j] = a1[j] * C * cs[j];
+    ah[j] = a2[j] * C * sn[j];
+    uw[j] = a1[j] * S * sn[j];
+    aw[j] = a2[j] * S * cs[j];
+  }
+  const double* __restrict cd = soa.cos_dir.data();
+  const double* __restrict sd = soa.sin_dir.data();
+  double ux[kL] = {}, uy[kL] = {}, w[kL] = {}, ax[kL] = {}, ay[kL] = {}, az[kL] = {};
+  for (std::size_t j0 = 0; j0 < m; j0 += kL) {
+    for (std::size_t l = 0; l < kL; ++l) {
+      const std::size_t j = j0 + l;
+      ux[l] += uh[j] * cd[j];
+      uy[l] += uh[j] * sd[j];
+      w[l] += uw[j];
+      ax[l] += ah[j] * cd[j];
+      ay[l] += ah[j] * sd[j];
+      az[l] -= aw[j];
+    }
+  }
+  for (int q = 0; q < 6; ++q) out[q] = 0.0;
+  for (std::size_t l = 0; l < kL; ++l) {
+    out[0] += ux[l];
+    out[1] += uy[l];
+    out[2] += w[l];
+    out[3] += ax[l];
+    out[4] += ay[l];
+    out[5] += az[l];
+  }
+}
+
+using PhasesFn = double (*)(const AirySoa&, double, double, double, double*, double*);
+using DepthFn = void (*)(const AirySoa&, std::size_t, const double*, const double*, double, double,
+                         double*, double*);
+
+double PhasesBaseline(const AirySoa& s, double x, double y, double t, double* c, double* n) {
+  return PhasesBody(s, x, y, t, c, n);
+}
+void DepthBaseline(const AirySoa& s, std::size_t m, const double* c, const double* n, double ze,
+                   double zeta, double* w, double* o) {
+  DepthBody(s, m, c, n, ze, zeta, w, o);
+}
+
+#if defined(__x86_64__) && defined(__GNUC__)
+#define FPS_HAVE_X86_VARIANTS 1
+[[gnu::target("avx2")]] double PhasesAvx2(const AirySoa& s, double x, double y, double t, double* c,
+                                          double* n) {
+  return PhasesBody(s, x, y, t, c, n);
+}
+[[gnu::target("avx2")]] void DepthAvx2(const AirySoa& s, std::size_t m, const double* c,
+                                       const double* n, double ze, double zeta, double* w, double* o) {
+  DepthBody(s, m, c, n, ze, zeta, w, o);
+}
+[[gnu::target("avx512f")]] double PhasesAvx512(const AirySoa& s, double x, double y, double t,
+                                               double* c, double* n) {
+  return PhasesBody(s, x, y, t, c, n);
+}
+[[gnu::target("avx512f")]] void DepthAvx512(const AirySoa& s, std::size_t m, const double* c,
+                                            const double* n, double ze, double zeta, double* w,
+                                            double* o) {
+  DepthBody(s, m, c, n, ze, zeta, w, o);
+}
+#endif
+
+VectorIsa BestIsa() {
+#ifdef FPS_HAVE_X86_VARIANTS
+  if (__builtin_cpu_supports("avx512f")) return VectorIsa::kAvx512;
+  if (__builtin_cpu_supports("avx2")) return VectorIsa::kAvx2;
+#endif
+  return VectorIsa::kBaseline;
+}
+
+std::atomic<int>& ActiveSlot() {
+  static std::atomic<int> slot{static_cast<int>(BestIsa())};
+  return slot;
+}
+
+}  // namespace
+
+bool VectorIsaSupported(VectorIsa isa) {
+  switch (isa) {
+    case VectorIsa::kBaseline:
+      return true;
+#ifdef FPS_HAVE_X86_VARIANTS
+    case VectorIsa::kAvx2:
+      return __builtin_cpu_supports("avx2");
+    case VectorIsa::kAvx512:
+      return __builtin_cpu_supports("avx512f");
+#else
+    default:
+      return false;
+#endif
+  }
+  return false;
+}
+
+VectorIsa ActiveVectorIsa() { return static_cast<VectorIsa>(ActiveSlot().load(std::memory_order_relaxed)); }
+
+bool SetVectorIsa(VectorIsa isa) {
+  if (!VectorIsaSupported(isa)) return false;
+  ActiveSlot().store(static_cast<int>(isa), std::memory_order_relaxed);
+  return true;
+}
+
+const char* VectorIsaName(VectorIsa isa) {
+  switch (isa) {
+    case VectorIsa::kBaseline:
+      return "baseline";
+    case VectorIsa::kAvx2:
+      return "avx2";
+    case VectorIsa::kAvx512:
+      return "avx512f";
+  }
+  return "?";
+}
+
+double AiryPhasesAndElevation(const AirySoa& soa, double x, double y, double t, double* cos_out,
+                              double* sin_out) {
+#ifdef FPS_HAVE_X86_VARIANTS
+  switch (ActiveVectorIsa()) {
+    case VectorIsa::kAvx512:
+      return PhasesAvx512(soa, x, y, t, cos_out, sin_out);
+    case VectorIsa::kAvx2:
+      return PhasesAvx2(soa, x, y, t, cos_out, sin_out);
+    case VectorIsa::kBaseline:
+      break;
+  }
+#endif
+  return PhasesBaseline(soa, x, y, t, cos_out, sin_out);
+}
+
+void AiryDepthSums(const AirySoa& soa, std::size_t m, const double* cos_th, const double* sin_th,
+                   double ze, double zeta, double* scratch, double out[6]) {
+#ifdef FPS_HAVE_X86_VARIANTS
+  switch (ActiveVectorIsa()) {
+    case VectorIsa::kAvx512:
+      return DepthAvx512(soa, m, cos_th, sin_th, ze, zeta, scratch, out);
+    case VectorIsa::kAvx2:
+      return DepthAvx2(soa, m, cos_th, sin_th, ze, zeta, scratch, out);
+    case VectorIsa::kBaseline:
+      break;
+  }
+#endif
+  DepthBaseline(soa, m, cos_th, sin_th, ze, zeta, scratch, out);
+}
+
+}  // namespace fps::engine

@@ -1,0 +1,50 @@
+#pragma once
+// The vectorised loops of the fast Airy kernel (AiryWaves with a kinematics tolerance): the
+// components as structure-of-arrays, padded with zero-amplitude components to a multiple of kLanes.
+//
+// Each loop is compiled for three instruction sets — baseline x86-64 (SSE2), AVX2 and AVX-512F — and
+// the best one the CPU supports is used. All three do the same IEEE-754 operations on each
+// component (the project compiles with -ffp-contract=off, so no variant fuses a multiply-add) and
+// every sum is kept in kLanes partial sums added in a fixed order, so the three give the same bits
+// (tests/airy_kernels_test.cc checks it on every variant the machine can run).
+#include <cstddef>
+#include <vector>
+
+namespace fps::engine {
+
+inline constexpr std::size_t kAiryLanes = 8;
+// Doubles of workspace per padded component: cos, sin and the depth loop's four scratch arrays.
+inline constexpr std::size_t kAiryWorkspacePerComponent = 6;
+
+struct AirySoa {
+  std::size_t count = 0;  // padded to a multiple of kAiryLanes
+  std::vector<double> kx, ky, omega, phase, amp, a_omega, a_omega2, k, inv_one_minus_e2kh,
+      e_minus_2kh, coth_kh, cos_dir, sin_dir;
+};
+
+enum class VectorIsa { kBaseline, kAvx2, kAvx512 };
+
+// The instruction set the kernels use (the best supported, unless SetVectorIsa chose another).
+VectorIsa ActiveVectorIsa();
+bool VectorIsaSupported(VectorIsa isa);
+// For tests and benchmarks: use this variant from now on (process-wide). False if unsupported.
+bool SetVectorIsa(VectorIsa isa);
+const char* VectorIsaName(VectorIsa isa);
+
+// θ_j = kx_j x + ky_j y - ω_j t + φ_j for j < soa.count: cos θ_j into cos_out, sin θ_j into
+// sin_out; returns Σ_j a_j cos θ_j (unscaled elevation).
+double AiryPhasesAndElevation(const AirySoa& soa, double x, double y, double t, double* cos_out,
+                              double* sin_out);
+
+// Over the first m components (m a multiple of kAiryLanes, <= soa.count), at evaluation depth
+// ze <= 0 and height zeta = ze + h above the seabed, with the phases' cos/sin from
+// AiryPhasesAndElevation:
+//   out = Σ (a ω C cos θ d_x, a ω C cos θ d_y, a ω S sin θ, a ω² C sin θ d_x, a ω² C sin θ d_y,
+//            -a ω² S cos θ),
+//   C = e^{kz'} (1 + e^{-2k(z'+h)}) / (1 - e^{-2kh}), S likewise with a minus
+// (AiryWaves::AtPoint's profiles; e^{-x} terms below 2^-54 are dropped, as there). scratch holds
+// 4 m doubles.
+void AiryDepthSums(const AirySoa& soa, std::size_t m, const double* cos_th, const double* sin_th,
+                   double ze, double zeta, double* scratch, double out[6]);
+
+}  // namespace fps::engine
