@@ -461,6 +461,7 @@ TEST(StrongCouplingHullJacobian, OncePerStepGivesThePerIterationSolutionWithFewe
   Scenario per_step = WaveCase(CouplingKind::kStcCondensed, 0.05);
   Scenario per_iter = per_step;
   per_step.analysis.coupling.hull_jacobian_per_step = true;
+  per_step.analysis.coupling.hull_jacobian_interval_steps = 1;
   per_iter.analysis.coupling.hull_jacobian_per_step = false;
   FloatingSystem a(per_step, &serial), b(per_iter, &serial);
   ASSERT_TRUE(a.SolveStatics().converged);
@@ -488,6 +489,37 @@ TEST(StrongCouplingHullJacobian, OncePerStepGivesThePerIterationSolutionWithFewe
   std::printf("hull Jacobian per step vs per iteration: max CG difference %.3e m; Newton iterations %ld vs %ld; "
               "Jacobians %ld vs %ld\n",
               worst, iters_a, iters_b, ta.hull_jacobians, tb.hull_jacobians);
+}
+
+// Reusing it over several steps (modified Newton on the hull block across steps) again changes only
+// the Newton matrix: the same root within the Newton tolerance, one Jacobian per interval.
+TEST(StrongCouplingHullJacobian, ReuseOverTenStepsGivesTheSameSolution) {
+  SerialRunner serial;
+  Scenario every = WaveCase(CouplingKind::kStcCondensed, 0.05);
+  Scenario tenth = every;
+  every.analysis.coupling.hull_jacobian_interval_steps = 1;
+  tenth.analysis.coupling.hull_jacobian_interval_steps = 10;
+  FloatingSystem a(every, &serial), b(tenth, &serial);
+  ASSERT_TRUE(a.SolveStatics().converged);
+  ASSERT_TRUE(b.SolveStatics().converged);
+  a.StartDynamics();
+  b.StartDynamics();
+  constexpr int kSteps = 200;
+  double worst = 0.0;
+  long iters_a = 0, iters_b = 0;
+  for (int n = 0; n < kSteps; ++n) {
+    const CoupledStepReport ra = a.Step(0.05), rb = b.Step(0.05);
+    ASSERT_TRUE(ra.ok && rb.ok) << "step " << n;
+    iters_a += ra.newton_iterations;
+    iters_b += rb.newton_iterations;
+    worst = std::max(worst, (a.hull_state().position - b.hull_state().position).cwiseAbs().maxCoeff());
+  }
+  constexpr double kSameRoot_m = 1e-5;  // as above
+  EXPECT_LE(worst, kSameRoot_m);
+  EXPECT_EQ(a.strong()->timings().hull_jacobians, kSteps);
+  EXPECT_EQ(b.strong()->timings().hull_jacobians, kSteps / 10);
+  std::printf("hull Jacobian every step vs every 10 steps: max CG difference %.3e m; Newton iterations %ld vs %ld\n",
+              worst, iters_a, iters_b);
 }
 
 }  // namespace

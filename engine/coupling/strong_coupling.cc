@@ -181,13 +181,20 @@ void StrongCoupling::HullTangent(const double* q, const double* qd, const double
   K_hh_ = w.mass * Mq;
   // Reuse within a step: same time and same Newmark weights (a step cut changes them) as the last
   // refresh.
-  const bool reuse = options_.hull_jacobian_once_per_step && ctx.t_s == J_time_ && w.force_x == J_wx_ &&
-                     w.force_v == J_wv_;
+  if (!(ctx.t_s == J_seen_time_)) {
+    J_seen_time_ = ctx.t_s;
+    ++J_steps_seen_;
+  }
+  const bool same_step = ctx.t_s == J_time_;
+  const bool within_interval = J_steps_seen_ - J_refresh_step_ < options_.hull_jacobian_interval_steps;
+  const bool reuse = options_.hull_jacobian_once_per_step && (same_step || within_interval) &&
+                     w.force_x == J_wx_ && w.force_v == J_wv_;
   if (w.force_x > 0.0 && reuse) {
     K_hh_ += w.force_x * J_force_;
   } else if (w.force_x > 0.0) {
     ++timings_.hull_jacobians;
     J_time_ = ctx.t_s;
+    J_refresh_step_ = J_steps_seen_;
     J_wx_ = w.force_x;
     J_wv_ = w.force_v;
     // Column j: ∂f/∂q_j + c ∂f/∂q̇_j, c = w_v / w_x = γ/(βΔt): Newmark moves q̇ with q.

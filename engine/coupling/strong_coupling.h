@@ -90,6 +90,10 @@ struct StcOptions {
   // converge to the same solution within the Newton tolerance; reuse trades a little convergence rate
   // on the hull DOFs for 12 hull evaluations per iteration (the mass part is always current).
   bool hull_jacobian_once_per_step = true;
+  // With hull_jacobian_once_per_step: reuse it over this many steps (modified Newton on the hull
+  // block across steps; the Newmark weights must be unchanged, i.e. the same Δt, else it is
+  // refreshed). 1 = refreshed at every step.
+  int hull_jacobian_interval_steps = 10;
 };
 
 // Per-phase wall times [s], summed over the run.
@@ -183,6 +187,8 @@ class StrongCoupling final : public NewmarkSystem {
   Mat6 K_hh_ = Mat6::Zero(), K_red_ = Mat6::Zero();
   Mat6 J_force_ = Mat6::Zero();  // the hull load Jacobian of the last refresh (see StcOptions)
   double J_time_ = std::numeric_limits<double>::quiet_NaN(), J_wx_ = 0.0, J_wv_ = 0.0;  // its key
+  double J_seen_time_ = std::numeric_limits<double>::quiet_NaN();  // the last step time seen
+  long J_steps_seen_ = 0, J_refresh_step_ = 0;  // steps seen; the step of the last refresh
   Eigen::PartialPivLU<Mat6> red_lu_;
 
   std::unique_ptr<CholmodSolver> cholmod_;

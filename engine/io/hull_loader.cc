@@ -797,6 +797,8 @@ void LoadCouplingSection(ProblemSink& sink, const YAML::Node& node, CouplingSpec
   m.ReadChoice("connection", c.connection, kConnections);
   m.ReadDouble("connection_stiffness_factor", c.connection_stiffness_factor, Need::kOptional, Range::Positive());
   m.ReadChoice("hull_jacobian", c.hull_jacobian_per_step, kHullJacobian);
+  m.ReadInt("hull_jacobian_interval_steps", c.hull_jacobian_interval_steps, Need::kOptional,
+            Range::AtLeast(1, ">= 1"));
   m.Finish();
   if (c.kind == CouplingKind::kStcGlobal && !c.symmetric_tangent)
     sink.Add("analysis.coupling.symmetric_tangent", m.MarkOf("symmetric_tangent"),
@@ -958,6 +960,7 @@ void WriteCouplingYaml(std::ostream& o, const CouplingSpec& c) {
     if (v == c.connection) o << "    connection: " << w << "\n";
   o << "    connection_stiffness_factor: " << Num(c.connection_stiffness_factor) << "\n";
   o << "    hull_jacobian: " << (c.hull_jacobian_per_step ? "per_step" : "per_iteration") << "\n";
+  o << "    hull_jacobian_interval_steps: " << c.hull_jacobian_interval_steps << "\n";
 }
 
 }  // namespace fps::engine

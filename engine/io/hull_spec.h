@@ -163,6 +163,8 @@ struct CouplingSpec {
   double connection_stiffness_factor = 1e3;  // kStiffElement: k_c = factor × EA/L0 of the top element
   // StC: the hull load Jacobian (central differences) once per step (true) or at every Newton iteration.
   bool hull_jacobian_per_step = true;
+  // StC with per_step: the Jacobian is refreshed every this many steps (1 = every step).
+  int hull_jacobian_interval_steps = 10;
 };
 
 }  // namespace fps::engine
