@@ -459,6 +459,7 @@ namespace {
 TEST(StrongCouplingHullJacobian, OncePerStepGivesThePerIterationSolutionWithFewerHullEvaluations) {
   SerialRunner serial;
   Scenario per_step = WaveCase(CouplingKind::kStcCondensed, 0.05);
+  per_step.analysis.newton.reuse_contraction = 0.0;  // a tangent at every iteration: one Jacobian each
   Scenario per_iter = per_step;
   per_step.analysis.coupling.hull_jacobian_per_step = true;
   per_step.analysis.coupling.hull_jacobian_interval_steps = 1;
@@ -520,6 +521,33 @@ TEST(StrongCouplingHullJacobian, ReuseOverTenStepsGivesTheSameSolution) {
   EXPECT_EQ(b.strong()->timings().hull_jacobians, kSteps / 10);
   std::printf("hull Jacobian every step vs every 10 steps: max CG difference %.3e m; Newton iterations %ld vs %ld\n",
               worst, iters_a, iters_b);
+}
+
+// Reusing the last factorisation in an iteration whose residual contracted tenfold
+// (analysis.newton.reuse_contraction) changes the Newton path, not the converged state: the same
+// root within the Newton tolerance, in weak and strong coupling.
+TEST(NewtonTangentReuse, ContractingIterationsKeepTheFactorisationAndFindTheSameRoot) {
+  for (CouplingKind kind : {CouplingKind::kWkc, CouplingKind::kStcCondensed}) {
+    SerialRunner serial;
+    Scenario full = WaveCase(kind, 0.05);
+    Scenario reuse = full;
+    full.analysis.newton.reuse_contraction = 0.0;
+    reuse.analysis.newton.reuse_contraction = 0.1;
+    FloatingSystem a(full, &serial), b(reuse, &serial);
+    ASSERT_TRUE(a.SolveStatics().converged);
+    ASSERT_TRUE(b.SolveStatics().converged);
+    a.StartDynamics();
+    b.StartDynamics();
+    double worst = 0.0;
+    for (int n = 0; n < 200; ++n) {
+      const CoupledStepReport ra = a.Step(0.05), rb = b.Step(0.05);
+      ASSERT_TRUE(ra.ok && rb.ok) << "step " << n;
+      worst = std::max(worst, (a.hull_state().position - b.hull_state().position).cwiseAbs().maxCoeff());
+    }
+    constexpr double kSameRoot_m = 1e-5;  // 10x the increment tolerance, as above
+    EXPECT_LE(worst, kSameRoot_m) << static_cast<int>(kind);
+    std::printf("tangent reuse (coupling %d): max CG difference %.3e m\n", static_cast<int>(kind), worst);
+  }
 }
 
 }  // namespace

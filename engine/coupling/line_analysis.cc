@@ -14,6 +14,7 @@ NewtonSettings NewtonFromSpec(const NewtonSpec& s) {
   n.modified = s.modified;
   n.max_step_cuts = s.max_step_cuts;
   return n;
+  n.reuse_contraction = s.reuse_contraction;
 }
 
 LineAnalysis::LineAnalysis(const Scenario& sc) : scenario_(sc) {

@@ -169,7 +169,10 @@ StepResult NewmarkIntegrator::Step(double dt) {
         break;
       }
     }
-    last_norm2 = r_.norm();
+    const double norm2 = r_.norm();
+    const bool contracting =
+        it > 0 && newton_.reuse_contraction > 0.0 && norm2 <= newton_.reuse_contraction * last_norm2;
+    last_norm2 = norm2;
     Eigen::Index worst = 0;
     const double rmax = r_.size() ? r_.cwiseAbs().maxCoeff(&worst) : 0.0;
     const double fref = sys_->ReferenceForce();
@@ -195,7 +198,7 @@ StepResult NewmarkIntegrator::Step(double dt) {
       res.status = StepResult::Status::kNotConverged;
       break;
     }
-    if (it > 0 && !newton_.modified &&
+    if (it > 0 && !newton_.modified && !contracting &&
         !sys_->Evaluate(d_.data(), v_.data(), abar_.data(), inertia_.data(), force_.data(), &w)) {
       res.status = StepResult::Status::kSingular;
       break;

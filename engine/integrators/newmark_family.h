@@ -65,6 +65,10 @@ struct NewtonSettings {
   double displacement_tolerance = 1e-6;  // max-norm of the last increment
   double residual_tolerance = 1e-6;      // max-norm of the residual / ReferenceForce()
   bool modified = false;                 // factorise once per step, reuse in later iterations
+  // Adaptive reuse (full Newton otherwise): an iteration that is not converged keeps the last
+  // factorisation when its residual 2-norm fell to at most this fraction of the previous one (the
+  // old tangent still contracts fast), and refreshes it otherwise. 0 = always refresh.
+  double reuse_contraction = 0.0;
   int max_step_cuts = 6;
 };
 

@@ -225,6 +225,9 @@ struct AnalysisSpec {
   double dt_s = 0.01;
   double duration_s = 100.0;
   double ramp_s = 10.0;  // waves and top motion ramp in smoothly over this time (0 = none)
+  // Reuse the last factorisation in an iteration whose residual fell to at most this fraction of the
+  // previous one (NewtonSettings::reuse_contraction); 0 = full Newton.
+  double reuse_contraction = 0.1;
   double output_interval_s = 0.1;
   StartMode start = StartMode::kStatics;
   NewtonSpec newton;

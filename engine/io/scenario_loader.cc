@@ -27,6 +27,8 @@ constexpr double kPositionTolerance_m = 1e-6;
 // Above 1 % the depth cut-off would drop kinematics an engineer would see in the loads; a larger
 // value is far more likely a typo (a percentage) than an intent.
 constexpr double kMaxKinematicsTolerance = 1e-2;
+// Reusing a tangent whose iterations contract by only half each time is slower than refreshing it.
+constexpr double kMaxReuseContraction = 0.5;
 // A bad CSV is usually bad throughout (wrong delimiter, wrong columns): the first few rows say it.
 constexpr int kMaxCsvProblems = 10;
 
@@ -826,6 +828,8 @@ std::string Quote(const std::string& s) {
 std::string Bool(bool b) { return b ? "true" : "false"; }
 std::string Vec(const Vec3& v) { return "[" + Num(v.x()) + ", " + Num(v.y()) + ", " + Num(v.z()) + "]"; }
 
+      n.ReadDouble("reuse_contraction", nw.reuse_contraction, Need::kOptional,
+                   Range::Closed(0.0, kMaxReuseContraction, "in [0, 0.5]"));
 }  // namespace
 
 Scenario LoadScenarioText(const std::string& yaml_text, const std::string& file_name,
@@ -1015,3 +1019,4 @@ std::uint64_t ScenarioHash(const Scenario& s) {
 }
 
 }  // namespace fps::engine
+  o << "    reuse_contraction: " << Num(a.newton.reuse_contraction) << "\n";
