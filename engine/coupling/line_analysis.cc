@@ -1,6 +1,8 @@
 #include "engine/coupling/line_analysis.h"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "engine/environment/ocean.h"
 
@@ -12,9 +14,9 @@ NewtonSettings NewtonFromSpec(const NewtonSpec& s) {
   n.displacement_tolerance = s.displacement_tolerance_m;
   n.residual_tolerance = s.residual_tolerance;
   n.modified = s.modified;
+  n.reuse_contraction = s.reuse_contraction;
   n.max_step_cuts = s.max_step_cuts;
   return n;
-  n.reuse_contraction = s.reuse_contraction;
 }
 
 LineAnalysis::LineAnalysis(const Scenario& sc) : scenario_(sc) {
@@ -30,6 +32,58 @@ LineAnalysis::LineAnalysis(const Scenario& sc) : scenario_(sc) {
     solvers_.push_back(std::make_unique<LineSolver>(built_.back()->model, fluid_.get(),
                                                     tops_.back().get(), sched));
     solvers_.back()->SetPositions(built_.back()->x0);
+    frames_.emplace_back();
+    if (LineHasFrames(scenario_, spec)) {
+      frames_.back() = std::make_unique<FrameLineSolver>(BuildFrameLine(scenario_, spec, *built_.back()),
+                                                         fluid_.get(), tops_.back().get(), sched);
+      frames_.back()->SetPositions(built_.back()->x0);
+    }
+    const int nn = built_.back()->model.num_nodes();
+    LineEnvelope env;
+    env.s_m = built_.back()->model.s0_m;
+    env.tension_min_N.assign(nn, std::numeric_limits<double>::infinity());
+    env.tension_max_N.assign(nn, -std::numeric_limits<double>::infinity());
+    env.curvature_max_1_m.assign(nn, 0.0);
+    env.moment_max_Nm.assign(nn, 0.0);
+    envelopes_.push_back(std::move(env));
+  }
+  std::size_t max_nodes = 0;
+  for (const auto& b : built_) max_nodes = std::max<std::size_t>(max_nodes, b->model.num_nodes());
+  for (auto* v : {&scratch_.s_m, &scratch_.tension_N, &scratch_.curvature_1_m, &scratch_.moment_Nm})
+    v->reserve(max_nodes);
+}
+
+void LineAnalysis::SampleProfile(int i, LineProfile* out) const {
+  const LineModel& m = built_[i]->model;
+  const int nn = m.num_nodes();
+  const std::vector<double>& T = is_frame(i) ? frames_[i]->tensions() : solvers_[i]->tensions();
+  out->s_m.assign(m.s0_m.begin(), m.s0_m.end());
+  out->tension_N.resize(nn);
+  out->curvature_1_m.assign(nn, 0.0);
+  out->moment_Nm.assign(nn, 0.0);
+  for (int j = 0; j < nn; ++j) {
+    const int a = std::max(j - 1, 0), b = std::min(j, nn - 2);
+    out->tension_N[j] = 0.5 * (T[a] + T[b]);
+  }
+  if (!is_frame(i)) return;
+  const FrameLineSolver& f = *frames_[i];
+  for (int j = 0; j < nn; ++j) {
+    out->curvature_1_m[j] = f.curvatures()[j].norm();
+    out->moment_Nm[j] = f.bending_moments()[j].norm();
+  }
+}
+
+void LineAnalysis::UpdateEnvelopes() {
+  for (int i = 0; i < num_lines(); ++i) {
+    SampleProfile(i, &scratch_);
+    LineEnvelope& e = envelopes_[i];
+    for (std::size_t j = 0; j < e.s_m.size(); ++j) {
+      e.tension_min_N[j] = std::min(e.tension_min_N[j], scratch_.tension_N[j]);
+      e.tension_max_N[j] = std::max(e.tension_max_N[j], scratch_.tension_N[j]);
+      e.curvature_max_1_m[j] = std::max(e.curvature_max_1_m[j], scratch_.curvature_1_m[j]);
+      e.moment_max_Nm[j] = std::max(e.moment_max_Nm[j], scratch_.moment_Nm[j]);
+    }
+    ++e.samples;
   }
 }
 
@@ -39,16 +93,22 @@ LineStaticsReport LineAnalysis::SolveStatics(int i) {
   r.name = s.model().name;
   r.num_nodes = s.model().num_nodes();
   r.catenary = built_[i]->catenary;
-  r.result = s.SolveStatics(scenario_.analysis.statics, 0.0);
-  r.top_force_N = s.top_force();
-  r.anchor_force_N = s.anchor_force();
+  if (is_frame(i)) {
+    r.result = frames_[i]->SolveStatics(scenario_.analysis.statics, 0.0);
+    r.top_force_N = frames_[i]->top_force();
+    r.anchor_force_N = frames_[i]->anchor_force();
+  } else {
+    r.result = s.SolveStatics(scenario_.analysis.statics, 0.0);
+    r.top_force_N = s.top_force();
+    r.anchor_force_N = s.anchor_force();
+  }
   // Top tension: the support's pull on the line is -top_force.
   const Vec3 t = -r.top_force_N;
   r.H_N = std::hypot(t.x(), t.y());
   r.V_N = t.z();
   r.T_N = t.norm();
   r.angle_deg = std::atan2(r.V_N, r.H_N) / kDegToRad;
-  const auto& x = s.positions();
+  const auto& x = line_positions(i);
   const auto& m = s.model();
   const double zsb = m.seabed.z_m;
   for (int j = 0; j < m.num_nodes(); ++j) {
@@ -63,6 +123,9 @@ LineStaticsReport LineAnalysis::SolveStatics(int i) {
 }
 
 bool LineAnalysis::StartDynamics(int i) {
+  if (is_frame(i))
+    return frames_[i]->StartDynamics(NewmarkParams::FromSpec(scenario_.analysis.integrator),
+                                     NewtonFromSpec(scenario_.analysis.newton), 0.0);
   return solvers_[i]->StartDynamics(NewmarkParams::FromSpec(scenario_.analysis.integrator),
                                     NewtonFromSpec(scenario_.analysis.newton), 0.0);
 }
@@ -78,9 +141,9 @@ std::vector<std::string> LineAnalysis::ChannelNames() const {
 }
 
 void LineAnalysis::SampleChannels(double* out) const {
-  for (const auto& s : solvers_) {
-    const Vec3& x = s->positions().back();
-    const Vec3& f = s->top_force();
+  for (int i = 0; i < num_lines(); ++i) {
+    const Vec3& x = line_positions(i).back();
+    const Vec3& f = line_top_force(i);
     out[0] = x.x();
     out[1] = x.y();
     out[2] = x.z();

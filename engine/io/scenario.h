@@ -132,6 +132,11 @@ struct EnvironmentSpec {
   WindSpec wind;
 };
 
+enum class LineElementKind { kTruss, kFrame };
+// How a frame line's end rotates: pinned (free) or clamped (fixed at the anchor; at the top it follows
+// the support, which is fixed in a line-only run and the hull in a coupled one).
+enum class LineEndKind { kPinned, kClamped };
+
 struct LineTypeSpec {
   std::string name;
   double diameter_m = 0.0;            // hydrodynamic (drag) diameter
@@ -144,6 +149,12 @@ struct LineTypeSpec {
   double Can = 1.0;
   double Cat = 0.0;
   bool compression = false;  // false: a cable, tension clipped at 0
+  // Element kind of the segments of this type: truss (axial only) or frame (axial, bending, torsion;
+  // engine/line/frame_element.h). Frame types need EI_Nm2 > 0; GJ_Nm2 defaults to EI/(1 + 0.3) (an
+  // isotropic tube: GJ = G 2I = E I/(1 + nu), nu = 0.3). A frame always takes compression.
+  LineElementKind element = LineElementKind::kTruss;
+  double EI_Nm2 = 0.0;  // bending stiffness (both planes) [N m^2]
+  double GJ_Nm2 = 0.0;  // torsional stiffness [N m^2]
   SourceRef source;
 };
 
@@ -189,6 +200,11 @@ struct LineSpec {
   TopMotionSpec top_motion;
   // WkC: this line's own time step (> 0; must divide analysis.dt_s); 0 = analysis.dt_s / line_substeps.
   double dt_s = 0.0;
+  // Frame lines only (a line with a frame segment): end rotations, and a bend-stiffener-like
+  // isotropic rotational spring [N m/rad] tying a pinned top to its support (0 = none).
+  LineEndKind anchor_end = LineEndKind::kPinned;
+  LineEndKind top_end = LineEndKind::kClamped;
+  double top_rotational_stiffness_Nm_rad = 0.0;
   SourceRef source;
 };
 
@@ -209,6 +225,9 @@ struct NewtonSpec {
   double displacement_tolerance_m = 1e-6;
   double residual_tolerance = 1e-6;
   bool modified = false;  // modified Newton: reuse the factorisation of the first iteration
+  // Reuse the last factorisation in an iteration whose residual fell to at most this fraction of the
+  // previous one (NewtonSettings::reuse_contraction); 0 = full Newton.
+  double reuse_contraction = 0.1;
   int max_step_cuts = 6;  // halve the step up to this many times when Newton does not converge
 };
 
@@ -225,9 +244,6 @@ struct AnalysisSpec {
   double dt_s = 0.01;
   double duration_s = 100.0;
   double ramp_s = 10.0;  // waves and top motion ramp in smoothly over this time (0 = none)
-  // Reuse the last factorisation in an iteration whose residual fell to at most this fraction of the
-  // previous one (NewtonSettings::reuse_contraction); 0 = full Newton.
-  double reuse_contraction = 0.1;
   double output_interval_s = 0.1;
   StartMode start = StartMode::kStatics;
   NewtonSpec newton;

@@ -62,6 +62,10 @@ const std::vector<std::pair<std::string, IntegratorKind>> kIntegrators = {
     {"hht", IntegratorKind::kHht},
     {"wbz", IntegratorKind::kWbz},
     {"generalized-alpha", IntegratorKind::kGeneralizedAlpha}};
+const std::vector<std::pair<std::string, LineElementKind>> kLineElements = {
+    {"truss", LineElementKind::kTruss}, {"frame", LineElementKind::kFrame}};
+const std::vector<std::pair<std::string, LineEndKind>> kLineEnds = {
+    {"pinned", LineEndKind::kPinned}, {"clamped", LineEndKind::kClamped}};
 const std::vector<std::pair<std::string, StartMode>> kStarts = {
     {"statics", StartMode::kStatics}, {"catenary", StartMode::kCatenary}};
 
@@ -102,6 +106,7 @@ class Loader {
     LoadAnalysis(r.Child("analysis"));
     r.Finish();
     CheckHullAndCoupling(sink_, s_);
+    CheckFrameLinesLineOnly();
     return std::move(s_);
   }
 
@@ -494,6 +499,21 @@ class Loader {
       t.ReadDouble("Can", lt.Can, Need::kOptional, Range::NonNegative());
       t.ReadDouble("Cat", lt.Cat, Need::kOptional, Range::NonNegative());
       t.ReadBool("compression", lt.compression);
+      t.ReadChoice("element", lt.element, kLineElements);
+      const bool has_ei = t.Has("EI_Nm2"), has_gj = t.Has("GJ_Nm2");
+      const bool ei_ok = t.ReadDouble("EI_Nm2", lt.EI_Nm2, Need::kOptional, Range::Positive());
+      t.ReadDouble("GJ_Nm2", lt.GJ_Nm2, Need::kOptional, Range::Positive());
+      if (lt.element == LineElementKind::kFrame) {
+        if (!has_ei)
+          sink_.Add(path, t.mark(), "a frame line type needs EI_Nm2 (bending stiffness, > 0)");
+        else if (ei_ok && !has_gj)
+          lt.GJ_Nm2 = lt.EI_Nm2 / 1.3;
+        lt.compression = true;
+      } else {
+        for (const char* key : {"EI_Nm2", "GJ_Nm2"})
+          if (t.Has(key))
+            sink_.Add(t.PathOf(key), t.MarkOf(key), "only for element: frame (this type is a truss)");
+      }
       t.Finish();
 
       if (has_db && has_w) {
@@ -550,9 +570,47 @@ class Loader {
           LoadRefinement(l.Child("touchdown_refinement"), l.PathOf("touchdown_refinement"));
       LoadTopMotion(l.Child("top_motion"), l.PathOf("top_motion"), line.top_motion);
       l.ReadDouble("dt_s", line.dt_s, Need::kOptional, Range::Positive());
+      l.ReadChoice("anchor_end", line.anchor_end, kLineEnds);
+      l.ReadChoice("top_end", line.top_end, kLineEnds);
+      const bool k_ok = l.ReadDouble("top_rotational_stiffness_Nm_rad", line.top_rotational_stiffness_Nm_rad,
+                                     Need::kOptional, Range::NonNegative());
+      if (k_ok && line.top_rotational_stiffness_Nm_rad > 0.0 && line.top_end != LineEndKind::kPinned)
+        sink_.Add(l.PathOf("top_rotational_stiffness_Nm_rad"), l.MarkOf("top_rotational_stiffness_Nm_rad"),
+                  "a rotational spring needs top_end: pinned (a clamped top is rigid)");
+      bool frame = false;
+      for (const auto& seg : line.segments) {
+        const LineTypeSpec* t = s_.FindLineType(seg.type);
+        frame = frame || (t != nullptr && t->element == LineElementKind::kFrame);
+      }
+      for (const char* key : {"anchor_end", "top_end", "top_rotational_stiffness_Nm_rad"})
+        if (!frame && l.Has(key))
+          sink_.Add(l.PathOf(key), l.MarkOf(key), "only for lines with a frame segment (element: frame)");
+      if (frame && k_ok && line.top_rotational_stiffness_Nm_rad > 0.0 && !line.segments.empty()) {
+        const LineTypeSpec* t = s_.FindLineType(line.segments.back().type);
+        if (t != nullptr && t->element != LineElementKind::kFrame)
+          sink_.Add(l.PathOf("top_rotational_stiffness_Nm_rad"), l.MarkOf("top_rotational_stiffness_Nm_rad"),
+                    "the top segment is a truss, which has no rotation to restrain (make it element: frame)");
+      }
       l.Finish();
       s_.lines.push_back(std::move(line));
     }
+  }
+
+  // Frame lines run in line-only analyses (no hull) for now: the couplings build truss lines, and
+  // would silently drop the bending stiffness (docs/frame-elements.md, coupling plan).
+  void CheckFrameLinesLineOnly() {
+    if (!s_.hull.present) return;
+    for (std::size_t i = 0; i < s_.lines.size(); ++i)
+      for (const auto& seg : s_.lines[i].segments) {
+        const LineTypeSpec* t = s_.FindLineType(seg.type);
+        if (t != nullptr && t->element == LineElementKind::kFrame) {
+          sink_.Add(InputProblem{seg.source.path + ".type",
+                                 "line type '" + t->name + "' is a frame (element: frame), which only "
+                                 "line-only scenarios (no hull) support so far",
+                                 sink_.file(), seg.source.line});
+          break;
+        }
+      }
   }
 
   void CheckInWater(MapReader& l, const std::string& key, const Vec3& p) {
@@ -768,6 +826,8 @@ class Loader {
       n.ReadDouble("displacement_tolerance_m", nw.displacement_tolerance_m, Need::kOptional, Range::Positive());
       n.ReadDouble("residual_tolerance", nw.residual_tolerance, Need::kOptional, Range::Positive());
       n.ReadBool("modified", nw.modified);
+      n.ReadDouble("reuse_contraction", nw.reuse_contraction, Need::kOptional,
+                   Range::Closed(0.0, kMaxReuseContraction, "in [0, 0.5]"));
       // 0 is allowed: "never cut the step, fail at once" is a legitimate choice for a convergence study.
       n.ReadInt("max_step_cuts", nw.max_step_cuts, Need::kOptional, Range::AtLeast(0, ">= 0"));
       n.Finish();
@@ -828,8 +888,6 @@ std::string Quote(const std::string& s) {
 std::string Bool(bool b) { return b ? "true" : "false"; }
 std::string Vec(const Vec3& v) { return "[" + Num(v.x()) + ", " + Num(v.y()) + ", " + Num(v.z()) + "]"; }
 
-      n.ReadDouble("reuse_contraction", nw.reuse_contraction, Need::kOptional,
-                   Range::Closed(0.0, kMaxReuseContraction, "in [0, 0.5]"));
 }  // namespace
 
 Scenario LoadScenarioText(const std::string& yaml_text, const std::string& file_name,
@@ -947,6 +1005,11 @@ std::string ExpandedScenarioYaml(const Scenario& s) {
     o << "    Can: " << Num(t.Can) << "\n";
     o << "    Cat: " << Num(t.Cat) << "\n";
     o << "    compression: " << Bool(t.compression) << "\n";
+    if (t.element == LineElementKind::kFrame) {
+      o << "    element: frame\n";
+      o << "    EI_Nm2: " << Num(t.EI_Nm2) << "\n";
+      o << "    GJ_Nm2: " << Num(t.GJ_Nm2) << "\n";
+    }
   }
 
   o << "lines:" << (s.lines.empty() ? " []" : "") << "\n";
@@ -969,6 +1032,16 @@ std::string ExpandedScenarioYaml(const Scenario& s) {
     o << "    touchdown_refinement: {length_m: " << Num(l.touchdown_refinement.length_m)
       << ", element_length_m: " << Num(l.touchdown_refinement.element_length_m) << "}\n";
     if (l.dt_s > 0.0) o << "    dt_s: " << Num(l.dt_s) << "\n";
+    bool frame = false;
+    for (const auto& g : l.segments) {
+      const LineTypeSpec* t = s.FindLineType(g.type);
+      frame = frame || (t != nullptr && t->element == LineElementKind::kFrame);
+    }
+    if (frame) {
+      o << "    anchor_end: " << WordOf(l.anchor_end, kLineEnds) << "\n";
+      o << "    top_end: " << WordOf(l.top_end, kLineEnds) << "\n";
+      o << "    top_rotational_stiffness_Nm_rad: " << Num(l.top_rotational_stiffness_Nm_rad) << "\n";
+    }
     const TopMotionSpec& m = l.top_motion;
     o << "    top_motion:\n";
     o << "      sinusoids:" << (m.sinusoids.empty() ? " []" : "") << "\n";
@@ -1000,6 +1073,7 @@ std::string ExpandedScenarioYaml(const Scenario& s) {
   o << "    displacement_tolerance_m: " << Num(a.newton.displacement_tolerance_m) << "\n";
   o << "    residual_tolerance: " << Num(a.newton.residual_tolerance) << "\n";
   o << "    modified: " << Bool(a.newton.modified) << "\n";
+  o << "    reuse_contraction: " << Num(a.newton.reuse_contraction) << "\n";
   o << "    max_step_cuts: " << a.newton.max_step_cuts << "\n";
   o << "  statics:\n";
   o << "    max_iterations: " << a.statics.max_iterations << "\n";
@@ -1019,4 +1093,3 @@ std::uint64_t ScenarioHash(const Scenario& s) {
 }
 
 }  // namespace fps::engine
-  o << "    reuse_contraction: " << Num(a.newton.reuse_contraction) << "\n";

@@ -202,4 +202,38 @@ BuiltLine BuildLine(const Scenario& sc, const LineSpec& spec) {
   return out;
 }
 
+bool LineHasFrames(const Scenario& sc, const LineSpec& spec) {
+  for (const auto& seg : spec.segments) {
+    const LineTypeSpec* t = sc.FindLineType(seg.type);
+    if (t != nullptr && t->element == LineElementKind::kFrame) return true;
+  }
+  return false;
+}
+
+FrameLineModel BuildFrameLine(const Scenario& sc, const LineSpec& spec, const BuiltLine& built) {
+  FrameLineModel f;
+  f.line = built.model;
+  const LineModel& m = f.line;
+  const int ne = m.num_elements();
+  f.kind.assign(ne, ElementKind::kTruss);
+  f.frame.resize(ne);
+  f.node_rotary_inertia_kg_m2.assign(m.num_nodes(), 0.0);
+  for (int e = 0; e < ne; ++e) {
+    const SegmentSpec& seg = spec.segments[m.node_segment[e]];
+    const LineTypeSpec* t = sc.FindLineType(seg.type);
+    FPS_DEMAND(t != nullptr, "validated line type " << seg.type);
+    if (t->element != LineElementKind::kFrame) continue;
+    const ElementProps& p = m.elements[e];
+    f.kind[e] = ElementKind::kFrame;
+    f.frame[e] = {p.L0, p.EA, p.c_axial, t->EI_Nm2, t->EI_Nm2, t->GJ_Nm2};
+    f.line.elements[e].compression = true;
+    const double r2 = t->diameter_m * t->diameter_m / 16.0;
+    for (int j : {e, e + 1}) f.node_rotary_inertia_kg_m2[j] += 0.5 * p.mass * r2;
+  }
+  f.anchor_end = spec.anchor_end == LineEndKind::kClamped ? EndCondition::kClamped : EndCondition::kPinned;
+  f.top_end = spec.top_end == LineEndKind::kClamped ? EndCondition::kClamped : EndCondition::kPinned;
+  f.top_spring_Nm_rad = spec.top_rotational_stiffness_Nm_rad;
+  return f;
+}
+
 }  // namespace fps::engine

@@ -6,6 +6,7 @@
 
 #include "engine/io/scenario.h"
 #include "engine/line/catenary.h"
+#include "engine/line/frame_line.h"
 #include "engine/line/line_model.h"
 
 namespace fps::engine {
@@ -22,6 +23,16 @@ inline constexpr double kOnSeabedTolerance_m = 1e-3;
 
 // Throws NumericalError if the catenary start shape has no solution (e.g. line too short).
 BuiltLine BuildLine(const Scenario& scenario, const LineSpec& line);
+
+// True when a segment of the line is of a frame line type (LineTypeSpec::element).
+bool LineHasFrames(const Scenario& scenario, const LineSpec& line);
+
+// The frame model of a built line (frame_line.h): element kinds from the segments' line types, EI and
+// GJ from the frame types, end conditions and top spring from the line, and a lumped isotropic rotary
+// inertia per node of m' D^2/16 per unit length (a solid circular section of the hydrodynamic
+// diameter about a diameter; the thin tube's D^2/8 would double it — rotary inertia is immaterial
+// for slender lines, it only makes the rotational mass non-singular).
+FrameLineModel BuildFrameLine(const Scenario& scenario, const LineSpec& line, const BuiltLine& built);
 
 // Node arclengths for a line's mesh (exposed for tests): refinement zones as [from, to] arclengths.
 std::vector<double> MeshArclengths(const std::vector<double>& segment_lengths,
