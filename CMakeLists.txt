@@ -48,6 +48,25 @@ list(FILTER FPS_TASKS_SOURCES EXCLUDE REGEX ".*/tasks/cli/main\\.cc$")
 add_library(fps_tasks STATIC ${FPS_TASKS_SOURCES})
 target_link_libraries(fps_tasks PUBLIC fps_engine TBB::tbb)
 
+# --- optional MPI: `mpirun -np K fpsflow ensemble|batch` (tasks/mpi); without it all still builds ---
+option(FPS_WITH_MPI "Use MPI for ensembles and batches when it is found" ON)
+if(FPS_WITH_MPI)
+  # FindMPI's C component needs the C language; only MPI's C API is used (from C++).
+  include(CheckLanguage)
+  check_language(C)
+  if(CMAKE_C_COMPILER)
+    enable_language(C)
+    find_package(MPI COMPONENTS C QUIET)
+  endif()
+endif()
+if(MPI_C_FOUND)
+  message(STATUS "fpsflow: MPI found (${MPI_C_LIBRARIES}); mpiexec: ${MPIEXEC_EXECUTABLE}")
+  target_compile_definitions(fps_tasks PUBLIC FPS_HAVE_MPI)
+  target_link_libraries(fps_tasks PUBLIC MPI::MPI_C)
+else()
+  message(STATUS "fpsflow: building without MPI (ensembles and batches run in one process)")
+endif()
+
 add_executable(fpsflow tasks/cli/main.cc)
 target_link_libraries(fpsflow PRIVATE fps_tasks)
 

@@ -17,12 +17,15 @@
 #include "engine/io/run_output.h"
 #include "engine/io/scenario_loader.h"
 #include "fps/version.h"
+#include "tasks/cli/batch_command.h"
 #include "tasks/cli/coupled_run.h"
+#include "tasks/cli/ensemble_command.h"
 #include "tasks/cli/plot_command.h"
 #include "tasks/cli/table4_command.h"
 #include "tasks/cli/run_report.h"
 #include "tasks/cli/waves_command.h"
 #include "tasks/graph/line_step_graph.h"
+#include "tasks/mpi/distributed_run.h"
 
 namespace fps::tasks {
 namespace {
@@ -42,6 +45,10 @@ Usage:
   fpsflow plot RUN_DIR [RUN_DIR ...] --out DIR [--channels a,b,...] [--from S] [--to S] [--labels A,B,...]
   fpsflow compare RUN_A RUN_B --out DIR [--from S] [--to S] [--labels A,B]
   fpsflow table4 SCENARIO... [--out DIR] [--threads N] [--duration S] [--couplings wkc,stc-global,...]
+  fpsflow ensemble SCENARIO --seeds N [--first-seed S] [--level L] [--out DIR] [--threads N] [--duration S]
+                           [--no-figures] [--quiet]
+  fpsflow batch BATCHFILE [--out DIR] [--threads N] [--level L] [--no-figures] [--quiet]
+  [mpirun -np K] fpsflow run-distributed SCENARIO [--out DIR] [--duration S] [--threads N] [--quiet]
   fpsflow --help | --version
 
 Commands:
@@ -77,6 +84,18 @@ Commands:
              DIR/table4.csv (a row per run, as it ends) and DIR/table4.md (wall/CPU, steps, Newton
              iterations, ns per element-step, CPU ratio to WkC, beside the paper's numbers).
              Default DIR out/table4; --duration shortens every run (labelled in the table).
+  ensemble   N realisations differing only in the wave and wind seeds (replicate k: every seed becomes
+             ReplicateSeed(seed, k), k = S..S+N-1), each a child `fpsflow run` in DIR/replicate_XXX/;
+             DIR/ensemble.json: per channel, across replicates, the mean of each statistic (mean, std,
+             max, min) with its Student-t interval (--level, default 0.95) and Gumbel fits of the
+             maxima/minima (most probable extremes); a table and figures. A rerun skips completed
+             replicates. `mpirun -np K fpsflow ensemble ...` spreads them over K ranks. docs/ensembles.md
+  batch      the load cases of a batch file (scenarios and variations: heading, Hs, Tp, current
+             speed, line subset; each once or with seeds) as one job: DIR/<case>/ per case and
+             DIR/index.json, index.md. Under mpirun the runs of all cases share the ranks.
+  run-distributed  one weak-coupling run with its lines spread over the MPI ranks (hull replicated,
+             one Allreduce of the fairlead loads per hull step); the same time series as
+             `run --coupling wkc`.
 
 Options:
   --out DIR       output directory for `run`
@@ -382,11 +401,15 @@ int CliMain(int argc, char** argv) {
   if (v[0] == "waves") return WavesMain(std::vector<std::string>(v.begin() + 1, v.end()));
   if (v[0] == "plot") return PlotMain(std::vector<std::string>(v.begin() + 1, v.end()));
   if (v[0] == "compare") return CompareMain(std::vector<std::string>(v.begin() + 1, v.end()));
-  if (v[0] == "table4") {
+  if (v[0] == "run-distributed") return DistributedRunMain(std::vector<std::string>(v.begin() + 1, v.end()));
+  if (v[0] == "table4" || v[0] == "ensemble" || v[0] == "batch") {
     // The runs are child processes of this very executable.
     std::error_code ec;
     const std::string self = std::filesystem::read_symlink("/proc/self/exe", ec).string();
-    return Table4Main(std::vector<std::string>(v.begin() + 1, v.end()), ec ? std::string(argv[0]) : self);
+    const std::vector<std::string> rest(v.begin() + 1, v.end());
+    if (v[0] == "ensemble") return EnsembleMain(rest, ec ? std::string(argv[0]) : self);
+    if (v[0] == "batch") return BatchMain(rest, ec ? std::string(argv[0]) : self);
+    return Table4Main(rest, ec ? std::string(argv[0]) : self);
   }
   Args a;
   std::vector<std::string> positional;
@@ -445,7 +468,7 @@ int CliMain(int argc, char** argv) {
   if (positional.empty()) return Usage("no command given");
   a.command = positional[0];
   if (a.command != "run" && a.command != "statics" && a.command != "validate")
-    return Usage("unknown command '" + a.command + "' (expected run, statics, validate, waves, plot or compare)");
+    return Usage("unknown command '" + a.command + "' (expected run, statics, validate, waves, plot, compare, table4, ensemble or batch)");
   if (positional.size() != 2) return Usage(a.command + " takes exactly one SCENARIO file");
   a.scenario = positional[1];
   try {
