@@ -106,6 +106,7 @@ void MorisonHull::Evaluate(const FluidField& field, const RigidBodyState& s, dou
   body_to_global_ = GlobalToBody(s.euler).transpose();
   const Mat3& At = body_to_global_;
   const std::size_t n_strips = strips_.size();
+  const bool mean_surface = parts_ == MorisonParts::kDrag || parts_ == MorisonParts::kBuoyancyAndDrag;
   for (std::size_t j = 0; j < members_.size(); ++j) {
     const Member& mb = members_[j];
     const HullMemberSpec& spec = specs_[j];
@@ -127,8 +128,9 @@ void MorisonHull::Evaluate(const FluidField& field, const RigidBodyState& s, dou
       const Vec3& p0 = nodes_[mb.first_node + i];
       const Vec3& p1 = nodes_[mb.first_node + i + 1];
       const Vec3 c = 0.5 * (p0 + p1);
-      // Locally flat water plane at the elevation above the strip centre.
-      const double eta = field.Elevation(c.x(), c.y(), t_s, scale);
+      // Locally flat water plane at the elevation above the strip centre (at the mean level when
+      // potential flow supplies the incident-wave loads; see MorisonParts).
+      const double eta = mean_surface ? 0.0 : field.Elevation(c.x(), c.y(), t_s, scale);
       const StripCut cut = CutCylinderStrip(mb.radius, mb.dl, sigma, p0.z() - eta, p1.z() - eta);
       Wet& w = strips_[mb.first_strip + i];
       w.volume = cut.volume_m3;
@@ -147,7 +149,7 @@ void MorisonHull::Evaluate(const FluidField& field, const RigidBodyState& s, dou
       w.point = p;
       w.volume = 0.0;
       if (closed) {
-        const double eta = field.Elevation(p.x(), p.y(), t_s, scale);
+        const double eta = mean_surface ? 0.0 : field.Elevation(p.x(), p.y(), t_s, scale);
         const DiscSegment seg = CutTiltedDisc(mb.radius, sigma, p.z() - eta);
         w.volume = seg.area_m2 / mb.area;  // wet fraction φ
         w.point += seg.centroid_m() * down;

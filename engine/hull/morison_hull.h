@@ -70,6 +70,11 @@ std::vector<InputProblem> CheckHullMembers(std::span<const HullMemberSpec> membe
 // kBuoyancy: the nonlinear hydrostatic force only. kDrag: the viscous drag only (normal strip drag and
 // axial end-cap drag), for a hull whose inertia, Froude–Krylov and diffraction loads come from
 // potential flow (OpenFAST HydroDyn's PropPot members); kBuoyancyAndDrag: kDrag plus the buoyancy.
+// With kDrag and kBuoyancyAndDrag the wetted geometry (strip cuts, end caps) is taken below the MEAN
+// water level, not the incident wave's surface: the potential-flow excitation already contains the
+// whole incident-wave pressure (Froude–Krylov, its hydrostatic part ρ g η included), so a buoyancy
+// cut at the wave surface would count that part twice (it did: pitch 3.3°/m instead of the panel
+// data's 0.13°/m at T = 12.57 s on the case-study hull, tests/hull_rao_test.cc).
 enum class MorisonParts { kAll, kHydrodynamic, kBuoyancy, kDrag, kBuoyancyAndDrag };
 
 // Submerged geometry of the buoyant members at a pose, and their buoyancy loads.
