@@ -61,17 +61,7 @@ int BatchMainImpl(const std::vector<std::string>& argv, const std::string& self_
 }  // namespace
 
 int BatchMain(const std::vector<std::string>& argv, const std::string& self_exe) {
-  MpiScope mpi;
-  if (mpi.should_exit()) return kExitOk;
-  try {
-    return BatchMainImpl(argv, self_exe);
-  } catch (const std::exception& e) {
-    // Output directory not writable, disk full, ...: this rank cannot go on, and the others would wait
-    // for it forever.
-    std::fprintf(stderr, "fpsflow: error: %s\n", e.what());
-    AbortOtherRanks(1);
-    return 1;
-  }
+  return RunOnEveryRank([&] { return BatchMainImpl(argv, self_exe); });
 }
 
 namespace {

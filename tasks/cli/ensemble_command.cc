@@ -55,17 +55,7 @@ int EnsembleMainImpl(const std::vector<std::string>& argv, const std::string& se
 }  // namespace
 
 int EnsembleMain(const std::vector<std::string>& argv, const std::string& self_exe) {
-  MpiScope mpi;
-  if (mpi.should_exit()) return kExitOk;
-  try {
-    return EnsembleMainImpl(argv, self_exe);
-  } catch (const std::exception& e) {
-    // Output directory not writable, disk full, ...: this rank cannot go on, and the others would wait
-    // for it forever.
-    std::fprintf(stderr, "fpsflow: error: %s\n", e.what());
-    AbortOtherRanks(1);
-    return 1;
-  }
+  return RunOnEveryRank([&] { return EnsembleMainImpl(argv, self_exe); });
 }
 
 namespace {

@@ -19,6 +19,8 @@
 // ensemble statistics are computed by rank 0 from the files in replicate order, so timeseries.csv and
 // ensemble.json are byte-identical to a single-process ensemble (summary.json differs only in its
 // wall times).
+#include <cstdio>
+#include <exception>
 #include <vector>
 
 #include "tasks/ensemble/dispatch.h"
@@ -49,6 +51,22 @@ int MpiRanks();
 // Ends every rank (MPI_Abort) when this process is one of several ranks; otherwise returns. For an
 // error on one rank that the others cannot know about (they would wait for it forever).
 void AbortOtherRanks(int code);
+
+// A command's body run under an MpiScope: a rank told to do nothing returns 0 at once; an exception
+// (output directory not writable, disk full, ...) is printed and ends every rank, since the others
+// would wait for this one forever. Returns the body's exit code, or 1.
+template <class Body>
+int RunOnEveryRank(Body&& body) {
+  MpiScope mpi;
+  if (mpi.should_exit()) return 0;
+  try {
+    return body();
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "fpsflow: error: %s\n", e.what());
+    AbortOtherRanks(1);
+    return 1;
+  }
+}
 
 // Element-wise sum over all ranks, in place (MPI_Allreduce, MPI_SUM, MPI_DOUBLE); nothing with one
 // process.
