@@ -86,7 +86,13 @@ if(FPS_BUILD_TESTS)
     target_compile_definitions(${name} PRIVATE FPS_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
                                                FPS_CLI_PATH="$<TARGET_FILE:fpsflow>")
     add_dependencies(${name} fpsflow)
-    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+    # Tests that compare a simulated schedule with measured step times need the machine to
+    # themselves: run them one at a time, never beside another test (ctest -j2).
+    if(name MATCHES "^(schedule_sim|partitioned_runner|task_recorder)_test$")
+      gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES RUN_SERIAL TRUE)
+    else()
+      gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+    endif()
   endforeach()
 endif()
 
