@@ -12,6 +12,7 @@
 #include "engine/coupling/weak_coupling.h"
 #include "engine/environment/sea_state.h"
 #include "engine/hull/morison_hull.h"
+#include "engine/io/csv_table.h"
 
 namespace fps::engine {
 
@@ -39,8 +40,6 @@ const std::vector<std::pair<std::string, RadiationModel>> kRadiationModels = {
 const std::vector<std::pair<std::string, DriftModel>> kDriftModels = {
     {"none", DriftModel::kNone}, {"mean", DriftModel::kMean}, {"newman", DriftModel::kNewman}};
 
-// A CSV table that is bad is usually bad throughout: the first few rows say it (as scenario_loader).
-constexpr int kMaxCsvProblems = 10;
 // "Same point" for a reference point typed twice (hydrostatics vs the WAMIT origin) [m].
 constexpr double kPointTolerance_m = 1e-9;
 // Pitch limit of every pose the hull is put in (the Euler-angle singularity is at ±90°) [deg].
@@ -202,70 +201,6 @@ bool CollectReader(ProblemSink& sink, const std::string& key_path, Fn&& read) {
     }
     return false;
   }
-}
-
-// A CSV table with a fixed header; blank lines and '#' lines skipped. Problems name the CSV file and
-// its line. rows get every readable row (all columns numbers).
-bool ReadCsvTable(ProblemSink& sink, const std::string& key_path, const std::string& resolved,
-                  const std::vector<std::string>& header, std::vector<std::vector<double>>& rows,
-                  std::vector<int>& row_lines) {
-  std::ifstream in(resolved);
-  std::string head_text;
-  for (const auto& h : header) head_text += (head_text.empty() ? "" : ",") + h;
-  int n_problems = 0;
-  auto problem = [&](int line_no, const std::string& msg) {
-    if (n_problems++ < kMaxCsvProblems) sink.Add(InputProblem{key_path, msg, resolved, line_no});
-  };
-  std::string text;
-  int line_no = 0;
-  bool have_header = false;
-  while (std::getline(in, text)) {
-    ++line_no;
-    if (!text.empty() && text.back() == '\r') text.pop_back();
-    std::vector<std::string> cells;
-    std::stringstream ss(text);
-    std::string cell;
-    while (std::getline(ss, cell, ',')) {
-      const auto b = cell.find_first_not_of(" \t");
-      const auto e = cell.find_last_not_of(" \t");
-      cells.push_back(b == std::string::npos ? "" : cell.substr(b, e - b + 1));
-    }
-    if (!text.empty() && text.back() == ',') cells.push_back("");
-    const bool blank = cells.empty() || (cells.size() == 1 && cells[0].empty());
-    if (blank || cells[0].rfind("#", 0) == 0) continue;
-    if (!have_header) {
-      have_header = true;
-      if (cells != header) {
-        problem(line_no, "header must be '" + head_text + "', got '" + text + "'");
-        return false;  // with the columns unknown, every row would be a false alarm
-      }
-      continue;
-    }
-    if (cells.size() != header.size()) {
-      problem(line_no, "expected " + std::to_string(header.size()) + " values (" + head_text + "), got " +
-                           std::to_string(cells.size()));
-      continue;
-    }
-    std::vector<double> v(cells.size());
-    bool good = true;
-    for (std::size_t k = 0; k < cells.size(); ++k)
-      if (!TextToDouble(cells[k], v[k])) {
-        problem(line_no, "column " + std::to_string(k + 1) + ": expected a number, got '" + cells[k] + "'");
-        good = false;
-      }
-    if (good) {
-      rows.push_back(std::move(v));
-      row_lines.push_back(line_no);
-    }
-  }
-  if (n_problems > kMaxCsvProblems)
-    sink.Add(InputProblem{key_path, std::to_string(n_problems - kMaxCsvProblems) + " further problem(s) not shown",
-                          resolved, 0});
-  if (!have_header) {
-    sink.Add(InputProblem{key_path, "empty table: expected the header " + head_text, resolved, 0});
-    return false;
-  }
-  return n_problems == 0;
 }
 
 // Every wave component's (ω, heading) the potential-flow tables must cover: the regular components
@@ -583,7 +518,7 @@ void LoadHullWind(ProblemSink& sink, MapReader& m, const std::string& base_dir, 
     if (ReadFileKey(r, "coefficients_csv", "wind-coefficient table", base_dir, w.coefficients_csv, resolved)) {
       where = r.PathOf("coefficients_csv");
       file = Resolve(base_dir, w.coefficients_csv).shown;
-      rows_ok = ReadCsvTable(sink, where, file, {"angle_deg", "cx", "cy", "cmz"}, rows, lines);
+      rows_ok = ReadCsvRows(sink, where, file, {"angle_deg", "cx", "cy", "cmz"}, rows, lines);
     }
   }
   r.Finish();
@@ -653,7 +588,7 @@ void LoadPrescribedMotion(ProblemSink& sink, MapReader& m, const HullSpec& h, co
       std::vector<std::vector<double>> rows;
       std::vector<int> lines;
       const std::string where = r.PathOf("table_csv");
-      if (ReadCsvTable(sink, where, shown, {"t_s", "surge_m", "sway_m", "heave_m", "roll_deg", "pitch_deg", "yaw_deg"},
+      if (ReadCsvRows(sink, where, shown, {"t_s", "surge_m", "sway_m", "heave_m", "roll_deg", "pitch_deg", "yaw_deg"},
                        rows, lines)) {
         double table_pitch = 0.0;
         for (std::size_t i = 0; i < rows.size(); ++i) {

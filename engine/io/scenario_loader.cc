@@ -14,6 +14,7 @@
 
 #include "engine/environment/sea_state.h"
 #include "engine/environment/wind.h"
+#include "engine/io/csv_table.h"
 #include "engine/io/yaml_reader.h"
 
 namespace fps::engine {
@@ -30,7 +31,6 @@ constexpr double kMaxKinematicsTolerance = 1e-2;
 // Reusing a tangent whose iterations contract by only half each time is slower than refreshing it.
 constexpr double kMaxReuseContraction = 0.5;
 // A bad CSV is usually bad throughout (wrong delimiter, wrong columns): the first few rows say it.
-constexpr int kMaxCsvProblems = 10;
 
 const std::vector<std::pair<std::string, Stretching>> kStretchings = {
     {"vertical", Stretching::kVertical},
@@ -387,61 +387,17 @@ class Loader {
     if (p.is_relative() && !base_dir_.empty()) p = fs::path(base_dir_) / p;
     p = p.lexically_normal();
     const std::string shown = p.string();
-    std::ifstream in(p);
-    if (!in) {
+    const CsvReadResult r = ReadCsvTable(
+        sink_, path, shown, {"omega_rad_s", "S_m2_s_rad"},
+        [&](int, const std::vector<double>& v, bool all_numbers, const CsvRowProblem& problem) {
+          if (all_numbers) CheckSpectrumRow(sea, v[0], v[1], problem);
+        });
+    if (!r.opened) {
       sink_.Add(path, mark, "cannot open spectrum table '" + sea.csv + "' (looked for " + shown + ")");
       return false;
     }
-    int n_problems = 0;
-    auto problem = [&](int line_no, const std::string& msg) {
-      if (++n_problems <= kMaxCsvProblems) sink_.Add(InputProblem{path, msg, shown, line_no});
-    };
-    std::string text;
-    int line_no = 0;
-    bool have_header = false;
-    while (std::getline(in, text)) {
-      ++line_no;
-      if (!text.empty() && text.back() == '\r') text.pop_back();
-      std::vector<std::string> cells;
-      std::stringstream ss(text);
-      std::string cell;
-      while (std::getline(ss, cell, ',')) {
-        const auto b = cell.find_first_not_of(" \t");
-        const auto e = cell.find_last_not_of(" \t");
-        cells.push_back(b == std::string::npos ? "" : cell.substr(b, e - b + 1));
-      }
-      if (!text.empty() && text.back() == ',') cells.push_back("");
-      const bool blank = cells.empty() || (cells.size() == 1 && cells[0].empty());
-      if (blank || cells[0].rfind("#", 0) == 0) continue;
-      if (!have_header) {
-        have_header = true;
-        if (cells != std::vector<std::string>{"omega_rad_s", "S_m2_s_rad"}) {
-          problem(line_no, "header must be 'omega_rad_s,S_m2_s_rad', got '" + text + "'");
-          return false;
-        }
-        continue;
-      }
-      double v[2];
-      if (cells.size() != 2) {
-        problem(line_no, "expected 2 values (omega_rad_s,S_m2_s_rad), got " + std::to_string(cells.size()));
-        continue;
-      }
-      bool good = true;
-      for (int k = 0; k < 2; ++k)
-        if (!TextToDouble(cells[k], v[k])) {
-          problem(line_no, "column " + std::to_string(k + 1) + ": expected a number, got '" + cells[k] + "'");
-          good = false;
-        }
-      if (good) CheckSpectrumRow(sea, v[0], v[1], [&](const std::string& msg) { problem(line_no, msg); });
-    }
-    if (n_problems > kMaxCsvProblems)
-      sink_.Add(InputProblem{path, std::to_string(n_problems - kMaxCsvProblems) + " further problem(s) not shown", shown, 0});
-    if (!have_header) {
-      sink_.Add(InputProblem{path, "empty table: expected the header omega_rad_s,S_m2_s_rad", shown, 0});
-      return false;
-    }
-    if (n_problems > 0) return false;
-    return CheckSpectrumRowCount(sea, [&](const std::string& msg) { sink_.Add(InputProblem{path, msg, shown, line_no}); });
+    if (r.problems > 0) return false;
+    return CheckSpectrumRowCount(sea, [&](const std::string& msg) { sink_.Add(InputProblem{path, msg, shown, r.last_line}); });
   }
 
   void LoadWind(const YAML::Node& node, WindSpec& wind) {
@@ -690,83 +646,38 @@ class Loader {
     std::error_code ec;
     const fs::path abs = fs::absolute(p, ec);
     tm.table_csv_resolved = ec ? shown : abs.lexically_normal().string();
-    std::ifstream in(p);
-    if (!in) {
+    bool have_prev = false;
+    double prev_t = 0.0;
+    const CsvReadResult r = ReadCsvTable(
+        sink_, path, shown, {"t_s", "dx_m", "dy_m", "dz_m"},
+        [&](int, const std::vector<double>& v, bool all_numbers, const CsvRowProblem& problem) {
+          // Monotonicity is judged on every readable time, also in rows with other bad cells, so a
+          // row out of order is reported even when its neighbour has a typo.
+          bool good = all_numbers;
+          if (!std::isnan(v[0])) {
+            if (have_prev && v[0] <= prev_t) {
+              problem("t_s must be strictly increasing: " + Num(v[0]) + " follows " + Num(prev_t));
+              good = false;
+            } else {
+              have_prev = true;
+              prev_t = v[0];
+            }
+          }
+          if (!good) return;
+          tm.table_t.push_back(v[0]);
+          tm.table_dx.push_back(v[1]);
+          tm.table_dy.push_back(v[2]);
+          tm.table_dz.push_back(v[3]);
+        });
+    if (!r.opened) {
       sink_.Add(path, mark, "cannot open top-motion table '" + tm.table_csv + "' (looked for " +
                                 tm.table_csv_resolved + ")");
       return;
     }
-    int n_problems = 0;
-    auto problem = [&](int line_no, const std::string& msg) {
-      if (n_problems++ < kMaxCsvProblems) sink_.Add(InputProblem{path, msg, shown, line_no});
-    };
-    std::string text;
-    int line_no = 0;
-    bool have_header = false;
-    bool have_prev = false;
-    double prev_t = 0.0;
-    while (std::getline(in, text)) {
-      ++line_no;
-      if (!text.empty() && text.back() == '\r') text.pop_back();
-      std::vector<std::string> cells;
-      {
-        std::stringstream ss(text);
-        std::string cell;
-        while (std::getline(ss, cell, ',')) {
-          const auto b = cell.find_first_not_of(" \t");
-          const auto e = cell.find_last_not_of(" \t");
-          cells.push_back(b == std::string::npos ? "" : cell.substr(b, e - b + 1));
-        }
-        if (!text.empty() && text.back() == ',') cells.push_back("");
-      }
-      const bool blank = cells.empty() || (cells.size() == 1 && cells[0].empty());
-      if (blank || cells[0].rfind("#", 0) == 0) continue;
-      if (!have_header) {
-        have_header = true;
-        if (cells != std::vector<std::string>{"t_s", "dx_m", "dy_m", "dz_m"}) {
-          problem(line_no, "header must be 't_s,dx_m,dy_m,dz_m', got '" + text + "'");
-          return;  // with the columns unknown, every row would be a false alarm
-        }
-        continue;
-      }
-      if (cells.size() != 4) {
-        problem(line_no, "expected 4 values (t_s,dx_m,dy_m,dz_m), got " + std::to_string(cells.size()));
-        continue;
-      }
-      double v[4];
-      bool good = true;
-      for (int k = 0; k < 4; ++k) {
-        if (!TextToDouble(cells[k], v[k])) {
-          problem(line_no, "column " + std::to_string(k + 1) + ": expected a number, got '" + cells[k] + "'");
-          good = false;
-        }
-      }
-      // Monotonicity is judged on every readable time, also in rows with other bad cells, so a row
-      // out of order is reported even when its neighbour has a typo.
-      if (TextToDouble(cells[0], v[0])) {
-        if (have_prev && v[0] <= prev_t) {
-          problem(line_no, "t_s must be strictly increasing: " + Num(v[0]) + " follows " + Num(prev_t));
-          good = false;
-        } else {
-          have_prev = true;
-          prev_t = v[0];
-        }
-      }
-      if (!good) continue;
-      tm.table_t.push_back(v[0]);
-      tm.table_dx.push_back(v[1]);
-      tm.table_dy.push_back(v[2]);
-      tm.table_dz.push_back(v[3]);
-    }
-    if (n_problems > kMaxCsvProblems)
-      sink_.Add(InputProblem{path, std::to_string(n_problems - kMaxCsvProblems) + " further problem(s) not shown",
-                             shown, 0});
-    if (!have_header)
-      sink_.Add(InputProblem{path, "empty table: expected the header t_s,dx_m,dy_m,dz_m", shown, 0});
-    else if (n_problems == 0 && tm.table_t.size() < 2)
+    if (r.have_header && r.problems == 0 && tm.table_t.size() < 2)
       sink_.Add(InputProblem{path, "a motion table needs at least 2 rows to interpolate, got " +
                                        std::to_string(tm.table_t.size()),
-                             shown, line_no});
+                             shown, r.last_line});
   }
 
   void LoadAnalysis(const YAML::Node& node) {
@@ -886,7 +797,17 @@ std::string Quote(const std::string& s) {
 }
 
 std::string Bool(bool b) { return b ? "true" : "false"; }
-std::string Vec(const Vec3& v) { return "[" + Num(v.x()) + ", " + Num(v.y()) + ", " + Num(v.z()) + "]"; }
+std::string Vec(const Vec3& v) {
+  // Appended piece by piece: GCC 12 warns (-Wrestrict, a false positive) on the chained operator+.
+  std::string out = "[";
+  out += Num(v.x());
+  out += ", ";
+  out += Num(v.y());
+  out += ", ";
+  out += Num(v.z());
+  out += "]";
+  return out;
+}
 
 }  // namespace
 
