@@ -143,12 +143,13 @@ YAML::Mark MapReader::MarkOf(const std::string& key) {
   return node_.Mark();
 }
 
-bool MapReader::ReadDouble(const std::string& key, double& out, Need need, const Range& range) {
+template <class T, class Convert>
+bool MapReader::ReadNumber(const std::string& key, T& out, Need need, const Range& range, Convert convert) {
   YAML::Node n = Child(key, need);
   if (!n.IsDefined()) return false;
-  double v = 0.0;
+  T v{};
   std::string why;
-  if (!ScalarToDouble(n, v, why)) {
+  if (!convert(n, v, why)) {
     sink_.Add(PathOf(key), n.Mark(), why);
     return false;
   }
@@ -160,21 +161,12 @@ bool MapReader::ReadDouble(const std::string& key, double& out, Need need, const
   return true;
 }
 
+bool MapReader::ReadDouble(const std::string& key, double& out, Need need, const Range& range) {
+  return ReadNumber(key, out, need, range, ScalarToDouble);
+}
+
 bool MapReader::ReadInt(const std::string& key, int& out, Need need, const Range& range) {
-  YAML::Node n = Child(key, need);
-  if (!n.IsDefined()) return false;
-  int v = 0;
-  std::string why;
-  if (!ScalarToInt(n, v, why)) {
-    sink_.Add(PathOf(key), n.Mark(), why);
-    return false;
-  }
-  if (!range.Contains(v)) {
-    sink_.Add(PathOf(key), n.Mark(), "must be " + range.text + ", got " + n.Scalar());
-    return false;
-  }
-  out = v;
-  return true;
+  return ReadNumber(key, out, need, range, ScalarToInt);
 }
 
 bool MapReader::ReadBool(const std::string& key, bool& out, Need need) {

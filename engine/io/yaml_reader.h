@@ -101,6 +101,10 @@ class MapReader {
   void Finish();
 
  private:
+  // Reads a number with convert (ScalarToDouble / ScalarToInt) and checks it against range.
+  template <class T, class Convert>
+  bool ReadNumber(const std::string& key, T& out, Need need, const Range& range, Convert convert);
+
   ProblemSink& sink_;
   YAML::Node node_;
   std::string path_;
