@@ -345,6 +345,32 @@ TEST(RadiationMemory, DemandsAcceptedStepsOnTheGrid) {
   EXPECT_THROW(mem.Add(s, ctx, out), std::logic_error);  // beyond the current step
 }
 
+// A step cut by an implicit integrator accepts sub-steps inside [t_m, t_m + dt]: they leave the
+// history on the whole-step grid, so the whole step then lands exactly as without the cut.
+TEST(RadiationMemory, SubStepAcceptanceKeepsTheWholeStepHistory) {
+  RetardationKernel k;
+  k.dt_s = 0.5;
+  for (int n = 0; n <= 4; ++n) k.k.push_back((1.0 + n) * Mat6::Identity());
+  RadiationMemory cut(k, Mat6::Zero(), Vec3::Zero()), whole(k, Mat6::Zero(), Vec3::Zero());
+  RigidBodyState s;
+  cut.AcceptStep(s, 0.0);
+  whole.AcceptStep(s, 0.0);
+  s.velocity = Vec3(1.0, 0.0, 0.0);
+  cut.AcceptStep(s, 0.5);
+  whole.AcceptStep(s, 0.5);
+  const Vec6 u = (Vec6() << 0.3, -0.2, 0.1, 0.01, 0.02, -0.03).finished();
+  RigidBodyState mid = s;
+  mid.velocity = Vec3(7.0, 8.0, 9.0);  // a sub-step state that must not enter the history
+  cut.AcceptStep(mid, 0.625);
+  cut.AcceptStep(mid, 0.75);
+  for (double t : {0.75, 0.875, 1.0}) EXPECT_EQ(cut.MemoryLoad(u, t), whole.MemoryLoad(u, t)) << t;
+  s.velocity = Vec3(0.0, 2.0, 0.0);
+  cut.AcceptStep(s, 1.0);
+  whole.AcceptStep(s, 1.0);
+  for (double t : {1.0, 1.25, 1.5}) EXPECT_EQ(cut.MemoryLoad(u, t), whole.MemoryLoad(u, t)) << t;
+  EXPECT_THROW(cut.AcceptStep(s, 1.75), std::logic_error);  // beyond the next whole step
+}
+
 // What a stage sees, on a hand-made kernel K_n = (1 + n) I, dt = 0.5 (class comment of
 // RadiationMemory): I = dt [½ K_0 u_0 + c P + (1 - c) Q], P = Σ w_n K_n h_{n-1}, Q = Σ w_n K_n h_n.
 TEST(RadiationMemory, StageInterpolationOfTheHistory) {

@@ -57,10 +57,6 @@ FloatingSystem::FloatingSystem(const Scenario& sc, ParallelRunner* runner) : sce
   }
   if (h.mass_balance) BalanceMass();
   hull_ = BuildHull(scenario_, *fluid_);
-  const bool stc = coupling() == CouplingKind::kStcGlobal || coupling() == CouplingKind::kStcCondensed;
-  if (hull_.radiation_memory != nullptr && !prescribed_ && stc && scenario_.analysis.newton.max_step_cuts > 0)
-    throw InputError({InputProblem{"hull.potential_flow.radiation.model", kMemoryCutsMessage, scenario_.file,
-                                   h.line}});
 }
 
 FloatingSystem::~FloatingSystem() = default;

@@ -108,8 +108,14 @@ void RadiationMemory::AcceptStep(const RigidBodyState& s, double t_s) {
   const double dt = kernel_.dt_s;
   const Vec6 xdot = ReferenceVelocity(s, ReferenceOffset(s, p_GO_body_));
   const std::size_t size = history_.size();
+  const double c = (t_s - t_last_s_) / dt;
   if (std::abs(t_s - t_last_s_) <= kTimeSlackFraction * dt) {
     history_[head_] = xdot;  // the initial state: replaces h_0
+  } else if (c > kTimeSlackFraction && c < 1.0 - kTimeSlackFraction) {
+    // A sub-step of a halved step (an implicit integrator's step cut): the history stays on the grid
+    // of whole steps. Until the step completes, trials at t_m + c dt keep seeing the history
+    // interpolated to their own lags (StageFraction), the same O(dt²) rule as RK4's mid-stages.
+    return;
   } else {
     FPS_DEMAND(std::abs(t_s - t_last_s_ - dt) <= kTimeSlackFraction * dt,
                "radiation memory needs accepted steps of exactly dt=" << dt << ": last t=" << t_last_s_

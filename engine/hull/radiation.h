@@ -56,7 +56,9 @@ RetardationKernel ComputeRetardationKernel(const RadiationTable& table, double d
 // velocity at τ = 0. Since u_n is affine in c, Σ K_n h_{n-1} and Σ K_n h_n are formed once per
 // AcceptStep and Add() costs O(1).
 // The body is taken at rest before start_time_s. AcceptStep at t = start_time_s (re)sets h_0 to the
-// initial velocity; afterwards AcceptStep must come every dt exactly (FPS_DEMAND).
+// initial velocity; afterwards AcceptStep must come at every whole step t_m + dt (FPS_DEMAND). An
+// AcceptStep strictly inside a step (a sub-step of an implicit integrator's step cut) changes nothing:
+// the history keeps whole-step samples, and the trials of the rest of the step see it interpolated.
 // Add() puts A∞ (moved to the CG) into out.added_mass and -I (force at O, moment moved to the CG)
 // into out.force/out.moment. Radiation is the body's own motion: it is never ramped.
 class RadiationMemory final : public HullLoadModel {

@@ -620,11 +620,6 @@ void LoadPrescribedMotion(ProblemSink& sink, MapReader& m, const HullSpec& h, co
 
 }  // namespace
 
-const char* const kMemoryCutsMessage =
-    "radiation model memory advances its convolution once per hull step of analysis.dt_s, but strong "
-    "coupling halves a step whose Newton iteration fails (analysis.newton.max_step_cuts > 0): use coupling "
-    "wkc, set max_step_cuts: 0, or use radiation model constant";
-
 const char* CouplingName(CouplingKind k) {
   for (const auto& [w, v] : kCouplings)
     if (v == k) return w.c_str();
@@ -782,11 +777,6 @@ void CheckHullAndCoupling(ProblemSink& sink, const Scenario& s) {
                           std::string("a prescribed hull drives its lines as in weak coupling: analysis.coupling.type "
                                       "must be wkc, got ") + CouplingName(s.analysis.coupling.kind),
                           sink.file(), h.line});
-  const CouplingKind kind = s.analysis.coupling.kind;
-  const bool stc = kind == CouplingKind::kStcGlobal || kind == CouplingKind::kStcCondensed;
-  if (h.potential_flow.radiation == RadiationModel::kMemory && !h.prescribed_motion.present && stc &&
-      s.analysis.newton.max_step_cuts > 0)
-    sink.Add(InputProblem{"hull.potential_flow.radiation.model", kMemoryCutsMessage, sink.file(), h.line});
   if (h.potential_flow.radiation == RadiationModel::kMemory && s.analysis.dt_s > 0.0 &&
       h.potential_flow.truncation_s < s.analysis.dt_s)
     sink.Add(InputProblem{"hull.potential_flow.radiation.truncation_s",

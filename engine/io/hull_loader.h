@@ -29,8 +29,4 @@ void WriteCouplingYaml(std::ostream& o, const CouplingSpec& c);  // indented for
 
 const char* CouplingName(CouplingKind k);
 
-// Why radiation memory and strong coupling with step cuts do not go together (loader and
-// FloatingSystem report it; the CLI can switch the coupling after loading).
-extern const char* const kMemoryCutsMessage;
-
 }  // namespace fps::engine

@@ -245,6 +245,6 @@ analysis:
   output_interval_s: 0.5
   start: statics       # catenary = the paper's timing runs (no static pre-analysis); statics = equilibrium first
   coupling: {type: wkc, line_substeps: 1}
-  # The radiation memory advances once per fixed step, so StC may not halve a step (scenarios/README.md,
-  # hull.potential_flow.radiation); the same setting for every coupling keeps the runs comparable.
+  # The paper's fixed step: a step whose Newton iteration fails stops the run (with the line, node and
+  # time) instead of being halved; the same setting for every coupling keeps the runs comparable.
   newton: {max_step_cuts: 0}
