@@ -41,6 +41,7 @@ FloatingSystem::FloatingSystem(const Scenario& sc, ParallelRunner* runner) : sce
     prescribed_ = std::make_unique<PrescribedHullMotion>(HullPrescribedMotion(h, scenario_.analysis.ramp_s));
     hull0_ = prescribed_->StateAt(0.0);
   }
+  frame_reference_A_ = GlobalToBody(hull0_.euler);
   for (const auto& spec : scenario_.lines) {
     // The fairlead is fixed in the body at the input pose; the line's start shape ends where the
     // fairlead starts (the input pose moved to the initial or prescribed pose).
@@ -53,14 +54,50 @@ FloatingSystem::FloatingSystem(const Scenario& sc, ParallelRunner* runner) : sce
     solvers_.push_back(std::make_unique<LineSolver>(built_.back()->model, fluid_.get(), tops_.back().get(),
                                                     schedule_));
     solvers_.back()->SetPositions(built_.back()->x0);
+    frames_.emplace_back();
+    rotations_.emplace_back();
+    if (LineHasFrames(scenario_, placed)) {
+      // The start shape's top triad is the clamp's reference at this attitude (θ_0).
+      rotations_.back() = std::make_unique<FairleadRotation>(frame_reference_A_);
+      rotations_.back()->Hold(hull0_);
+      frames_.back() = std::make_unique<FrameLineSolver>(BuildFrameLine(scenario_, placed, *built_.back()),
+                                                         fluid_.get(), tops_.back().get(), schedule_,
+                                                         rotations_.back().get());
+      frames_.back()->SetPositions(built_.back()->x0);
+    }
+    envelopes_.push_back(MakeLineEnvelope(built_.back()->model.s0_m));
     fairleads_.push_back(X_f);
   }
+  std::size_t max_nodes = 0;
+  for (const auto& b : built_) max_nodes = std::max<std::size_t>(max_nodes, b->model.num_nodes());
+  for (auto* v : {&profile_scratch_.s_m, &profile_scratch_.tension_N, &profile_scratch_.curvature_1_m,
+                  &profile_scratch_.moment_Nm})
+    v->reserve(max_nodes);
   if (h.mass_balance) BalanceMass();
   hull_ = BuildHull(scenario_, *fluid_);
   const bool stc = coupling() == CouplingKind::kStcGlobal || coupling() == CouplingKind::kStcCondensed;
   if (hull_.radiation_memory != nullptr && !prescribed_ && stc && scenario_.analysis.newton.max_step_cuts > 0)
     throw InputError({InputProblem{"hull.potential_flow.radiation.model", kMemoryCutsMessage, scenario_.file,
                                    h.line}});
+  // Strong coupling ties a frame line to the hull by the exact 6-DOF clamp only.
+  if (stc && !prescribed_) {
+    std::vector<InputProblem> problems;
+    for (int i = 0; i < num_lines(); ++i) {
+      if (!is_frame(i)) continue;
+      const LineSpec& l = scenario_.lines[i];
+      if (l.top_end != LineEndKind::kClamped)
+        problems.push_back({"lines[" + std::to_string(i) + "].top_end",
+                            "strong coupling joins a frame line to the hull by a clamped top (top_end: clamped); a "
+                            "pinned top needs weak coupling",
+                            scenario_.file, l.source.line});
+      if (scenario_.analysis.coupling.connection == ConnectionKind::kStiffElement)
+        problems.push_back({"analysis.coupling.connection",
+                            "line '" + l.name + "' is a frame line: strong coupling ties frame lines to the hull by the "
+                            "exact clamp (connection: constraint)",
+                            scenario_.file, l.source.line});
+    }
+    if (!problems.empty()) throw InputError(problems);
+  }
 }
 
 FloatingSystem::~FloatingSystem() = default;
@@ -90,11 +127,15 @@ void FloatingSystem::BalanceMass() {
   std::vector<std::string> failed;
   MoveTopsWithShapes(rest);
   for (int i = 0; i < num_lines(); ++i) {
-    const LineStaticsResult r = solvers_[i]->SolveStatics(scenario_.analysis.statics, 0.0);
-    if (!r.converged) failed.push_back(solvers_[i]->model().name + ": " + r.message);
-    Fz += solvers_[i]->top_force().z();
+    const LineStaticsResult r = SolveOneLineStatics(i);
+    if (!r.converged) failed.push_back(line_name(i) + ": " + r.message);
+    Fz += line_top_force(i).z();
     solvers_[i]->SetPositions(built_[i]->x0);
     tops_[i]->Hold(BodyPointPosition(hull0_, fairleads_[i]));
+    if (is_frame(i)) {
+      frames_[i]->SetPositions(built_[i]->x0);
+      rotations_[i]->Hold(hull0_);
+    }
   }
   std::vector<InputProblem> problems;
   for (const auto& f : failed)
@@ -112,7 +153,23 @@ void FloatingSystem::BalanceMass() {
 }
 
 void FloatingSystem::PlaceTops(const RigidBodyState& s) {
-  for (int i = 0; i < num_lines(); ++i) tops_[i]->Hold(BodyPointPosition(s, fairleads_[i]));
+  for (int i = 0; i < num_lines(); ++i) {
+    tops_[i]->Hold(BodyPointPosition(s, fairleads_[i]));
+    if (is_frame(i)) rotations_[i]->Hold(s);
+  }
+}
+
+LineStaticsResult FloatingSystem::SolveOneLineStatics(int i) {
+  return is_frame(i) ? frames_[i]->SolveStatics(scenario_.analysis.statics, 0.0)
+                     : solvers_[i]->SolveStatics(scenario_.analysis.statics, 0.0);
+}
+
+bool FloatingSystem::StartLineDynamics(int i, const NewmarkParams& params, const NewtonSettings& newton) {
+  return is_frame(i) ? frames_[i]->StartDynamics(params, newton, 0.0) : solvers_[i]->StartDynamics(params, newton, 0.0);
+}
+
+StepResult FloatingSystem::AdvanceLine(int i, double dt, int substeps) {
+  return is_frame(i) ? AdvanceInSubsteps(*frames_[i], dt, substeps) : AdvanceInSubsteps(*solvers_[i], dt, substeps);
 }
 
 // Puts line i on the elastic catenary from its anchor to `top` (the line's own catenary problem with
@@ -128,14 +185,17 @@ bool FloatingSystem::PlaceOnCatenary(int i, const Vec3& top) {
   const CatenarySolution sol = SolveElasticCatenary(cp);
   if (!sol.converged) return false;
   const Vec3 u(d.x() / cp.horizontal_span_m, d.y() / cp.horizontal_span_m, 0.0);
-  const std::vector<double>& s0 = solvers_[i]->model().s0_m;
+  const std::vector<double>& s0 = line_model(i).s0_m;
   shape_buffer_.resize(s0.size());
   for (std::size_t k = 0; k < s0.size(); ++k) {
     const CatenaryPoint p = EvaluateCatenary(cp, sol, s0[k]);
     shape_buffer_[k] = anchor + p.x_m * u + Vec3(0.0, 0.0, p.z_m);
   }
   shape_buffer_.back() = top;
-  solvers_[i]->SetPositions(shape_buffer_);
+  if (is_frame(i))
+    frames_[i]->SetShape(shape_buffer_);  // the clamps keep their reference triads
+  else
+    solvers_[i]->SetPositions(shape_buffer_);
   return true;
 }
 
@@ -161,13 +221,16 @@ void FloatingSystem::MoveTopsWithShapes(const RigidBodyState& s) {
   for (int i = 0; i < num_lines(); ++i) {
     const Vec3 top = BodyPointPosition(s, fairleads_[i]);
     tops_[i]->Hold(top);
-    LineSolver& L = *solvers_[i];
-    const Vec3 d = top - L.positions().back();
+    if (is_frame(i)) rotations_[i]->Hold(s);
+    const Vec3 d = top - line_positions(i).back();
     if (d.squaredNorm() == 0.0) continue;
-    const std::vector<double>& s0 = L.model().s0_m;
-    shape_buffer_ = L.positions();
+    const std::vector<double>& s0 = line_model(i).s0_m;
+    shape_buffer_ = line_positions(i);
     for (std::size_t k = 0; k < shape_buffer_.size(); ++k) shape_buffer_[k] += d * (s0[k] / s0.back());
-    L.SetPositions(shape_buffer_);
+    if (is_frame(i))
+      frames_[i]->MoveNodes(shape_buffer_);  // triads kept: the warm start of the bending state
+    else
+      solvers_[i]->SetPositions(shape_buffer_);
   }
 }
 
@@ -175,14 +238,13 @@ std::vector<LineStaticsReport> FloatingSystem::SolveLineStatics() {
   PlaceTops(hull0_);
   std::vector<LineStaticsReport> out;
   for (int i = 0; i < num_lines(); ++i) {
-    LineSolver& L = *solvers_[i];
     LineStaticsReport r;
-    r.name = L.model().name;
-    r.num_nodes = L.model().num_nodes();
+    r.name = line_name(i);
+    r.num_nodes = line_model(i).num_nodes();
     r.catenary = built_[i]->catenary;
-    r.result = L.SolveStatics(scenario_.analysis.statics, 0.0);
-    r.top_force_N = L.top_force();
-    r.anchor_force_N = L.anchor_force();
+    r.result = SolveOneLineStatics(i);
+    r.top_force_N = line_top_force(i);
+    r.anchor_force_N = is_frame(i) ? frames_[i]->anchor_force() : solvers_[i]->anchor_force();
     const Vec3 t = -r.top_force_N;
     r.H_N = std::hypot(t.x(), t.y());
     r.V_N = t.z();
@@ -200,19 +262,19 @@ Vec6 FloatingSystem::StaticResidual(const RigidBodyState& s, bool* ok, std::stri
   *ok = true;
   Vec3 F = Vec3::Zero(), M = Vec3::Zero();
   for (int i = 0; i < num_lines(); ++i) {
-    LineStaticsResult r = solvers_[i]->SolveStatics(scenario_.analysis.statics, 0.0);
+    LineStaticsResult r = SolveOneLineStatics(i);
     // A warm start can fail where the trial pose changes the line's regime (a taut leg whose chain
     // comes down onto the seabed); the analytic catenary to the trial fairlead is then a start with
     // the right touchdown.
-    if (!r.converged && PlaceOnCatenary(i, BodyPointPosition(s, fairleads_[i])))
-      r = solvers_[i]->SolveStatics(scenario_.analysis.statics, 0.0);
+    if (!r.converged && PlaceOnCatenary(i, BodyPointPosition(s, fairleads_[i]))) r = SolveOneLineStatics(i);
     if (!r.converged) {
       *ok = false;
-      *msg = "line '" + solvers_[i]->model().name + "': " + r.message;
+      *msg = "line '" + line_name(i) + "': " + r.message;
     }
-    const Vec3 f = solvers_[i]->top_force();
+    const Vec3 f = line_top_force(i);
     F += f;
     M += (BodyPointPosition(s, fairleads_[i]) - s.position).cross(f);
+    if (is_frame(i)) M += frames_[i]->top_moment();  // a clamped top's moment on the hull
   }
   LoadContext ctx;
   ctx.t_s = 0.0;
@@ -337,9 +399,9 @@ void FloatingSystem::StartDynamics() {
     prescribed_results_.assign(solvers_.size(), StepResult{});
     prescribed_substeps_ = LineSubsteps();
     for (int i = 0; i < num_lines(); ++i) {
-      if (!solvers_[i]->StartDynamics(params, newton, 0.0)) {
+      if (!StartLineDynamics(i, params, newton)) {
         NumericalFailure f;
-        f.line = solvers_[i]->model().name;
+        f.line = line_name(i);
         f.what = "singular mass matrix at the start of the dynamics";
         throw NumericalError(f);
       }
@@ -348,16 +410,28 @@ void FloatingSystem::StartDynamics() {
   }
   // Models with memory (radiation) take the initial state as their t = 0 sample.
   hull_.model->AcceptStep(hull0_, 0.0);
+  std::vector<FrameLineSolver*> frames;  // empty without frame lines
+  std::vector<FairleadRotation*> rotations;
+  for (int i = 0; i < num_lines(); ++i)
+    if (is_frame(i)) {
+      frames.assign(num_lines(), nullptr);
+      rotations.assign(num_lines(), nullptr);
+      break;
+    }
+  for (int i = 0; i < num_lines() && !frames.empty(); ++i) {
+    frames[i] = frames_[i].get();
+    rotations[i] = rotations_[i].get();
+  }
   if (coupling() == CouplingKind::kWkc) {
     std::vector<FairleadMotion*> tops;
     for (auto& t : tops_) tops.push_back(t.get());
     weak_ = std::make_unique<WeakCoupling>(lines, tops, fairleads_, LineSubsteps(), hull_.model.get(), schedule_,
-                                           runner_);
+                                           runner_, frames, rotations);
     weak_->PlaceFairleads(hull0_);
     for (int i = 0; i < num_lines(); ++i) {
-      if (!solvers_[i]->StartDynamics(params, newton, 0.0)) {
+      if (!StartLineDynamics(i, params, newton)) {
         NumericalFailure f;
-        f.line = solvers_[i]->model().name;
+        f.line = line_name(i);
         f.what = "singular mass matrix at the start of the dynamics";
         throw NumericalError(f);
       }
@@ -380,7 +454,8 @@ void FloatingSystem::StartDynamics() {
                                      "a line's own time step needs weak coupling (StC advances every line with "
                                      "the system step)",
                                      scenario_.file, l.source.line}});
-  strong_ = std::make_unique<StrongCoupling>(lines, fairleads_, hull_.model.get(), schedule_, opt, runner_);
+  strong_ = std::make_unique<StrongCoupling>(lines, fairleads_, hull_.model.get(), schedule_, opt, runner_, frames,
+                                             frame_reference_A_);
   stc_integrator_ = std::make_unique<NewmarkIntegrator>();
   if (!stc_integrator_->Initialize(strong_.get(), params, newton, strong_->InitialDisplacements(hull0_),
                                    strong_->InitialVelocities(hull0_), 0.0)) {
@@ -396,11 +471,11 @@ CoupledStepReport FloatingSystem::PrescribedStep(double dt) {
   const auto t0 = Clock::now();
   const double t_new = prescribed_t_ + dt;
   const RigidBodyState s0 = prescribed_->StateAt(prescribed_t_), s1 = prescribed_->StateAt(t_new);
-  for (int i = 0; i < num_lines(); ++i)
+  for (int i = 0; i < num_lines(); ++i) {
     tops_[i]->SetSegment(prescribed_t_, PointOf(s0, fairleads_[i]), t_new, PointOf(s1, fairleads_[i]));
-  runner_->ForEach(num_lines(), [&](int i) {
-    prescribed_results_[i] = AdvanceInSubsteps(*solvers_[i], dt, prescribed_substeps_[i]);
-  });
+    if (is_frame(i)) rotations_[i]->SetSegment(prescribed_t_, s0, t_new, s1);
+  }
+  runner_->ForEach(num_lines(), [&](int i) { prescribed_results_[i] = AdvanceLine(i, dt, prescribed_substeps_[i]); });
   prescribed_t_ = t_new;
   prescribed_lines_s_ += std::chrono::duration<double>(Clock::now() - t0).count();
   CoupledStepReport rep;
@@ -410,6 +485,7 @@ CoupledStepReport FloatingSystem::PrescribedStep(double dt) {
     if (!r.ok() && rep.ok) {
       rep.ok = false;
       rep.failed_line = i;
+      rep.failed_node = r.worst_dof >= 0 ? line_node_of_dof(i, r.worst_dof) : -1;
       rep.result = r;
     } else if (rep.ok && r.max_iterations >= rep.result.max_iterations) {
       rep.result = r;
@@ -428,18 +504,20 @@ CoupledStepReport FloatingSystem::Step(double dt) {
     rep.failed_line = w.failed_line;
     rep.result = w.worst;
     rep.newton_iterations = w.newton_iterations;
+    if (!rep.ok && rep.failed_line >= 0 && rep.result.worst_dof >= 0)
+      rep.failed_node = line_node_of_dof(rep.failed_line, rep.result.worst_dof);
   } else {
     rep.result = stc_integrator_->Advance(dt);
     rep.ok = rep.result.ok();
     rep.newton_iterations = rep.result.iterations;
     if (!rep.ok && rep.result.worst_dof >= 0 && rep.result.worst_dof < strong_->hull_offset()) {
-      int off = 0;
       for (int i = 0; i < num_lines(); ++i) {
-        if (rep.result.worst_dof < off + solvers_[i]->num_dofs()) {
+        const int local = rep.result.worst_dof - strong_->line_offset(i);
+        if (local < strong_->line_dofs(i)) {
           rep.failed_line = i;
+          rep.failed_node = line_node_of_dof(i, local);
           break;
         }
-        off += solvers_[i]->num_dofs();
       }
     }
   }
@@ -467,9 +545,9 @@ std::vector<std::string> FloatingSystem::ChannelNames() const {
   for (const char* q : {"x_m", "y_m", "z_m", "roll_deg", "pitch_deg", "yaw_deg", "vx_m_s", "vy_m_s", "vz_m_s",
                         "p_deg_s", "q_deg_s", "r_deg_s", "line_Fx_N", "line_Fy_N", "line_Fz_N"})
     c.push_back(h + q);
-  for (const auto& s : solvers_)
+  for (int i = 0; i < num_lines(); ++i)
     for (const char* q : {"top_x_m", "top_y_m", "top_z_m", "tension_N", "Fx_N", "Fy_N", "Fz_N"})
-      c.push_back(s->model().name + "." + q);
+      c.push_back(line_name(i) + "." + q);
   c.push_back("newton_iterations");
   return c;
 }
@@ -485,12 +563,12 @@ void FloatingSystem::SampleChannels(double* out) const {
     out[9 + k] = s.omega(k) / kDegToRad;
   }
   Vec3 F = Vec3::Zero();
-  for (const auto& L : solvers_) F += L->top_force();
+  for (int i = 0; i < num_lines(); ++i) F += line_top_force(i);
   for (int k = 0; k < 3; ++k) out[12 + k] = F(k);
   out += 15;
-  for (const auto& L : solvers_) {
-    const Vec3& x = L->positions().back();
-    const Vec3& f = L->top_force();
+  for (int i = 0; i < num_lines(); ++i) {
+    const Vec3& x = line_positions(i).back();
+    const Vec3& f = line_top_force(i);
     out[0] = x.x();
     out[1] = x.y();
     out[2] = x.z();
@@ -501,6 +579,17 @@ void FloatingSystem::SampleChannels(double* out) const {
     out += 7;
   }
   out[0] = last_iterations_;
+}
+
+void FloatingSystem::SampleProfile(int i, LineProfile* out) const {
+  SampleLineProfile(line_model(i), line_tensions(i), frames_[i].get(), out);
+}
+
+void FloatingSystem::UpdateEnvelopes() {
+  for (int i = 0; i < num_lines(); ++i) {
+    SampleProfile(i, &profile_scratch_);
+    FoldIntoEnvelope(profile_scratch_, &envelopes_[i]);
+  }
 }
 
 std::vector<std::pair<std::string, double>> FloatingSystem::PhaseTimes() const {

@@ -15,10 +15,18 @@
 // positions and velocities at t_n and t_{n+1} (FairleadMotion) and the lines advance as in weak
 // coupling (their own implicit integrators, line_substeps substeps, ParallelRunner). The statics are
 // then the lines' statics with the hull at its prescribed pose at t = 0.
+//
+// Frame lines (a segment of an `element: frame` line type): a FrameLineSolver (LineAnalysis builds
+// the same) whose top follows the fairlead and, clamped, turns with the hull: R = A(θ)ᵀ A(θ_0), θ_0
+// the initial (or prescribed t = 0) attitude at which its start shape is built (FairleadRotation in
+// WkC and prescribed runs, the 6-DOF clamp in StC). The hull receives the line's top force and its
+// top moment, in the statics too. StC supports clamped frame tops with the constraint connection;
+// anything else is an input error there. The line_* accessors serve either kind of line.
 #include <memory>
 #include <string>
 #include <vector>
 
+#include "engine/core/error.h"
 #include "engine/core/parallel_runner.h"
 #include "engine/coupling/fairlead_motion.h"
 #include "engine/coupling/hull_builder.h"
@@ -46,6 +54,7 @@ struct CoupledStaticsReport {
 struct CoupledStepReport {
   bool ok = true;
   int failed_line = -1;  // -1: the coupled system (StC) or none
+  int failed_node = -1;  // node of the largest residual in the failed line, -1 unknown
   StepResult result;     // the failing/worst result
   int newton_iterations = 0;
 };
@@ -58,7 +67,30 @@ class FloatingSystem {
   const Scenario& scenario() const { return scenario_; }
   int num_lines() const { return static_cast<int>(solvers_.size()); }
   CouplingKind coupling() const { return scenario_.analysis.coupling.kind; }
-  LineSolver& line(int i) { return *solvers_[i]; }
+  // The truss solver of line i; a frame line (is_frame(i)) has none that runs: use frame_line(i) or the
+  // line_* accessors (demanded, so that a caller that knows only trusses cannot run a frame line as one).
+  LineSolver& line(int i) {
+    FPS_DEMAND(!is_frame(i), "line '" << line_name(i) << "' is a frame line: FloatingSystem::frame_line(i)");
+    return *solvers_[i];
+  }
+  bool is_frame(int i) const { return frames_[i] != nullptr; }
+  FrameLineSolver& frame_line(int i) { return *frames_[i]; }
+  const std::string& line_name(int i) const { return built_[i]->model.name; }
+  const LineModel& line_model(int i) const { return built_[i]->model; }
+  const std::vector<Vec3>& line_positions(int i) const {
+    return is_frame(i) ? frames_[i]->positions() : solvers_[i]->positions();
+  }
+  const Vec3& line_top_force(int i) const { return is_frame(i) ? frames_[i]->top_force() : solvers_[i]->top_force(); }
+  // The moment (about the top node) line i applies to the hull: 0 for truss lines.
+  Vec3 line_top_moment(int i) const { return is_frame(i) ? frames_[i]->top_moment() : Vec3::Zero(); }
+  const std::vector<double>& line_tensions(int i) const {
+    return is_frame(i) ? frames_[i]->tensions() : solvers_[i]->tensions();
+  }
+  // The node of DOF dof of line i's own Newton system (WkC, prescribed; StC: see failed_node).
+  int line_node_of_dof(int i, int dof) const {
+    return is_frame(i) ? frames_[i]->NodeOfDof(dof) : solvers_[i]->NodeOfDof(dof);
+  }
+  int line_num_dofs(int i) const { return is_frame(i) ? frames_[i]->num_dofs() : solvers_[i]->num_dofs(); }
   HullModel& hull_model() { return *hull_.model; }
   const HullBuild& hull_build() const { return hull_; }
   bool prescribed() const { return prescribed_ != nullptr; }
@@ -89,6 +121,13 @@ class FloatingSystem {
   void SampleChannels(double* out) const;
   int num_channels() const;
 
+  // Tension, curvature and bending moment along line i now (LineAnalysis::SampleProfile), and the
+  // envelopes over the samples folded in by UpdateEnvelopes (call at the output interval; no
+  // allocation).
+  void SampleProfile(int i, LineProfile* out) const;
+  void UpdateEnvelopes();
+  const LineEnvelope& envelope(int i) const { return envelopes_[i]; }
+
   // Per-phase timings for summary.json (names, seconds).
   std::vector<std::pair<std::string, double>> PhaseTimes() const;
   const StrongCoupling* strong() const { return strong_.get(); }
@@ -103,6 +142,9 @@ class FloatingSystem {
   void PlaceTops(const RigidBodyState& s);
   void MoveTopsWithShapes(const RigidBodyState& s);
   bool PlaceOnCatenary(int i, const Vec3& top);
+  LineStaticsResult SolveOneLineStatics(int i);
+  bool StartLineDynamics(int i, const NewmarkParams& params, const NewtonSettings& newton);
+  StepResult AdvanceLine(int i, double dt, int substeps);
   std::vector<int> LineSubsteps() const;
   Vec6 StaticResidual(const RigidBodyState& s, bool* lines_ok, std::string* msg);
   CoupledStepReport PrescribedStep(double dt);
@@ -113,6 +155,11 @@ class FloatingSystem {
   std::vector<std::unique_ptr<BuiltLine>> built_;
   std::vector<std::unique_ptr<FairleadMotion>> tops_;
   std::vector<std::unique_ptr<LineSolver>> solvers_;
+  std::vector<std::unique_ptr<FrameLineSolver>> frames_;      // null for truss lines
+  std::vector<std::unique_ptr<FairleadRotation>> rotations_;  // null for truss lines
+  std::vector<LineEnvelope> envelopes_;
+  Mat3 frame_reference_A_ = Mat3::Identity();  // A(θ_0): the attitude of the frame lines' start shapes
+  LineProfile profile_scratch_;
   std::vector<Vec3> fairleads_;
   HullBuild hull_;
   RigidBodyState hull0_;

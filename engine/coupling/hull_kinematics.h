@@ -79,6 +79,17 @@ struct GeneralizedHull {
     T.rightCols<3>() = -Skew(r) * G;
     return T;
   }
+  // The 6-DOF clamp of a frame line's top at X_body (strong_coupling.h): the top's translation and
+  // the spin of its triad follow the hull, [δx_f; δφ_f] = T_f δq,
+  //   T_f = [ I₃  −[r]× G ;  0  G ]   (6×6; δφ_f = δφ_g = G δθ: the top triad is A(θ)ᵀ A_ref Q₀).
+  Mat6 ClampJacobian(const Vec3& X_body) const {
+    const Vec3 r = A.transpose() * X_body;
+    Mat6 T = Mat6::Zero();
+    T.topLeftCorner<3, 3>().setIdentity();
+    T.topRightCorner<3, 3>() = -Skew(r) * G;
+    T.bottomRightCorner<3, 3>() = G;
+    return T;
+  }
   // Tᵀ F for a force F at the body-fixed point X_body.
   Vec6 GeneralizedForce(const Vec3& X_body, const Vec3& F) const {
     const Vec3 r = A.transpose() * X_body;

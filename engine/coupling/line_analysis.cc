@@ -8,6 +8,44 @@
 
 namespace fps::engine {
 
+LineEnvelope MakeLineEnvelope(const std::vector<double>& s0_m) {
+  LineEnvelope env;
+  const std::size_t nn = s0_m.size();
+  env.s_m = s0_m;
+  env.tension_min_N.assign(nn, std::numeric_limits<double>::infinity());
+  env.tension_max_N.assign(nn, -std::numeric_limits<double>::infinity());
+  env.curvature_max_1_m.assign(nn, 0.0);
+  env.moment_max_Nm.assign(nn, 0.0);
+  return env;
+}
+
+void SampleLineProfile(const LineModel& m, const std::vector<double>& T, const FrameLineSolver* f, LineProfile* out) {
+  const int nn = m.num_nodes();
+  out->s_m.assign(m.s0_m.begin(), m.s0_m.end());
+  out->tension_N.resize(nn);
+  out->curvature_1_m.assign(nn, 0.0);
+  out->moment_Nm.assign(nn, 0.0);
+  for (int j = 0; j < nn; ++j) {
+    const int a = std::max(j - 1, 0), b = std::min(j, nn - 2);
+    out->tension_N[j] = 0.5 * (T[a] + T[b]);
+  }
+  if (f == nullptr) return;
+  for (int j = 0; j < nn; ++j) {
+    out->curvature_1_m[j] = f->curvatures()[j].norm();
+    out->moment_Nm[j] = f->bending_moments()[j].norm();
+  }
+}
+
+void FoldIntoEnvelope(const LineProfile& p, LineEnvelope* e) {
+  for (std::size_t j = 0; j < e->s_m.size(); ++j) {
+    e->tension_min_N[j] = std::min(e->tension_min_N[j], p.tension_N[j]);
+    e->tension_max_N[j] = std::max(e->tension_max_N[j], p.tension_N[j]);
+    e->curvature_max_1_m[j] = std::max(e->curvature_max_1_m[j], p.curvature_1_m[j]);
+    e->moment_max_Nm[j] = std::max(e->moment_max_Nm[j], p.moment_Nm[j]);
+  }
+  ++e->samples;
+}
+
 NewtonSettings NewtonFromSpec(const NewtonSpec& s) {
   NewtonSettings n;
   n.max_iterations = s.max_iterations;
@@ -38,14 +76,7 @@ LineAnalysis::LineAnalysis(const Scenario& sc) : scenario_(sc) {
                                                          fluid_.get(), tops_.back().get(), sched);
       frames_.back()->SetPositions(built_.back()->x0);
     }
-    const int nn = built_.back()->model.num_nodes();
-    LineEnvelope env;
-    env.s_m = built_.back()->model.s0_m;
-    env.tension_min_N.assign(nn, std::numeric_limits<double>::infinity());
-    env.tension_max_N.assign(nn, -std::numeric_limits<double>::infinity());
-    env.curvature_max_1_m.assign(nn, 0.0);
-    env.moment_max_Nm.assign(nn, 0.0);
-    envelopes_.push_back(std::move(env));
+    envelopes_.push_back(MakeLineEnvelope(built_.back()->model.s0_m));
   }
   std::size_t max_nodes = 0;
   for (const auto& b : built_) max_nodes = std::max<std::size_t>(max_nodes, b->model.num_nodes());
@@ -54,36 +85,14 @@ LineAnalysis::LineAnalysis(const Scenario& sc) : scenario_(sc) {
 }
 
 void LineAnalysis::SampleProfile(int i, LineProfile* out) const {
-  const LineModel& m = built_[i]->model;
-  const int nn = m.num_nodes();
-  const std::vector<double>& T = is_frame(i) ? frames_[i]->tensions() : solvers_[i]->tensions();
-  out->s_m.assign(m.s0_m.begin(), m.s0_m.end());
-  out->tension_N.resize(nn);
-  out->curvature_1_m.assign(nn, 0.0);
-  out->moment_Nm.assign(nn, 0.0);
-  for (int j = 0; j < nn; ++j) {
-    const int a = std::max(j - 1, 0), b = std::min(j, nn - 2);
-    out->tension_N[j] = 0.5 * (T[a] + T[b]);
-  }
-  if (!is_frame(i)) return;
-  const FrameLineSolver& f = *frames_[i];
-  for (int j = 0; j < nn; ++j) {
-    out->curvature_1_m[j] = f.curvatures()[j].norm();
-    out->moment_Nm[j] = f.bending_moments()[j].norm();
-  }
+  SampleLineProfile(built_[i]->model, is_frame(i) ? frames_[i]->tensions() : solvers_[i]->tensions(),
+                    frames_[i].get(), out);
 }
 
 void LineAnalysis::UpdateEnvelopes() {
   for (int i = 0; i < num_lines(); ++i) {
     SampleProfile(i, &scratch_);
-    LineEnvelope& e = envelopes_[i];
-    for (std::size_t j = 0; j < e.s_m.size(); ++j) {
-      e.tension_min_N[j] = std::min(e.tension_min_N[j], scratch_.tension_N[j]);
-      e.tension_max_N[j] = std::max(e.tension_max_N[j], scratch_.tension_N[j]);
-      e.curvature_max_1_m[j] = std::max(e.curvature_max_1_m[j], scratch_.curvature_1_m[j]);
-      e.moment_max_Nm[j] = std::max(e.moment_max_Nm[j], scratch_.moment_Nm[j]);
-    }
-    ++e.samples;
+    FoldIntoEnvelope(scratch_, &envelopes_[i]);
   }
 }
 

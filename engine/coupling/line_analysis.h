@@ -46,6 +46,17 @@ struct LineEnvelope {
   int samples = 0;
 };
 
+// The building blocks LineAnalysis and FloatingSystem share. An envelope for a line with these node
+// arclengths and no sample yet (tension min +inf, max -inf, curvature and moment max 0).
+LineEnvelope MakeLineEnvelope(const std::vector<double>& s0_m);
+// The profile of a line from its per-element tensions and, for a frame line (frame != nullptr), its
+// nodal curvature and moment vectors (magnitudes). out is resized to the node count (no allocation
+// when it already has that size or the capacity).
+void SampleLineProfile(const LineModel& model, const std::vector<double>& tensions, const FrameLineSolver* frame,
+                       LineProfile* out);
+// Folds one profile into the envelope (same node count). No allocation.
+void FoldIntoEnvelope(const LineProfile& p, LineEnvelope* e);
+
 class LineAnalysis {
  public:
   // Builds meshes, catenary start shapes, the ocean. Throws NumericalError when a start shape fails.

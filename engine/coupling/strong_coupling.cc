@@ -21,8 +21,11 @@ const char* ToString(StcConnection c) {
 
 StrongCoupling::StrongCoupling(std::vector<LineSolver*> lines, std::vector<Vec3> fairleads_body,
                                HullModel* hull, LoadSchedule schedule, StcOptions options,
-                               ParallelRunner* runner)
+                               ParallelRunner* runner, std::vector<FrameLineSolver*> frames,
+                               const Mat3& hull_reference_A)
     : lines_(std::move(lines)),
+      frames_(std::move(frames)),
+      A_ref_(hull_reference_A),
       fairleads_(std::move(fairleads_body)),
       hull_(hull),
       schedule_(schedule),
@@ -38,8 +41,20 @@ StrongCoupling::StrongCoupling(std::vector<LineSolver*> lines, std::vector<Vec3>
   FPS_DEMAND(!springs || options_.connection_stiffness_factor > 0.0,
              "connection stiffness factor " << options_.connection_stiffness_factor);
   const int n = num_lines();
+  FPS_DEMAND(frames_.empty() || static_cast<int>(frames_.size()) == n, frames_.size() << " frames, " << n << " lines");
   int off = 0;
   for (int i = 0; i < n; ++i) {
+    if (is_frame(i)) {
+      // The 6-DOF clamp: the line's factorisation spans its unknowns plus the 6×6 top block.
+      FPS_DEMAND(!springs, "line '" << frames_[i]->model().line.name << "': connection elements for frame lines");
+      k_conn_.push_back(0.0);
+      frames_[i]->EnableTopCoupling(mode);
+      offset_.push_back(off);
+      off += frames_[i]->num_dofs();
+      ext_.emplace_back(Eigen::VectorXd::Zero(frames_[i]->num_dofs() + 6));
+      continue;
+    }
+    FPS_DEMAND(lines_[i] != nullptr, "line " << i);
     if (springs) {
       const ElementProps& top = lines_[i]->model().elements.back();
       k_conn_.push_back(options_.connection_stiffness_factor * top.EA / top.L0);
@@ -59,7 +74,10 @@ StrongCoupling::StrongCoupling(std::vector<LineSolver*> lines, std::vector<Vec3>
   num_dofs_ = off + 6;
   top_in_.assign(n, Vec3::Zero());
   top_g_.assign(n, Vec3::Zero());
+  top_min_.assign(n, Vec3::Zero());
+  top_mg_.assign(n, Vec3::Zero());
   T_.assign(n, Eigen::Matrix<double, 3, 6>::Zero());
+  Tf_.assign(n, Mat6::Zero());
   S_.assign(n, Mat6::Zero());
   g_.assign(n, Vec6::Zero());
   line_ok_.assign(n, 1);
@@ -82,6 +100,10 @@ LoadContext StrongCoupling::ContextAt(double t) const {
 Eigen::VectorXd StrongCoupling::InitialDisplacements(const RigidBodyState& s) const {
   Eigen::VectorXd d(num_dofs_);
   for (int i = 0; i < num_lines(); ++i) {
+    if (is_frame(i)) {  // positions and zero rotation increments
+      d.segment(offset_[i], frames_[i]->num_dofs()) = frames_[i]->FreeDofs();
+      continue;
+    }
     const int n = lines_[i]->num_dofs();
     d.segment(offset_[i], n) = lines_[i]->FreeDofs(lines_[i]->positions());
     // A connection element starts stretched by the line's top force F (k_c u = F, u = F / k_c), or
@@ -104,6 +126,10 @@ Eigen::VectorXd StrongCoupling::InitialDisplacements(const RigidBodyState& s) co
 Eigen::VectorXd StrongCoupling::InitialVelocities(const RigidBodyState& s) const {
   Eigen::VectorXd v(num_dofs_);
   for (int i = 0; i < num_lines(); ++i) {
+    if (is_frame(i)) {
+      v.segment(offset_[i], frames_[i]->num_dofs()) = frames_[i]->FreeVelocities();
+      continue;
+    }
     const int n = lines_[i]->num_dofs();
     v.segment(offset_[i], n) = lines_[i]->FreeDofs(lines_[i]->velocities());
     if (lines_[i]->top_free()) v.segment<3>(offset_[i] + n - 3) = BodyPointVelocity(s, fairleads_[i]);
@@ -130,6 +156,12 @@ void StrongCoupling::PrepareStep(double t_new, const double* d_last, const doubl
   h.Set(d_last + hull_offset_, v_last + hull_offset_, kZero6);
   runner_->ForEach(num_lines(), [&](int i) {
     const PointMotion p = h.Point(fairleads_[i]);
+    if (is_frame(i)) {
+      frames_[i]->SetTopKinematics(p.x, p.v, p.a);
+      frames_[i]->SetTopRotation(h.A.transpose() * A_ref_, h.omega_g, h.omegad_g);
+      frames_[i]->PrepareStep(t_new, d_last + offset_[i], v_last + offset_[i]);
+      return;
+    }
     lines_[i]->SetTopKinematics(p.x, p.v, p.a);
     lines_[i]->PrepareStep(t_new, d_last + offset_[i], v_last + offset_[i]);
   });
@@ -164,6 +196,10 @@ void StrongCoupling::HullParts(const GeneralizedHull& h, const LoadContext& ctx,
   for (int i = 0; i < num_lines(); ++i) {
     *inertia += h.GeneralizedForce(fairleads_[i], top_in_[i]);
     *force += h.GeneralizedForce(fairleads_[i], top_g_[i]);
+    if (is_frame(i)) {  // T_fᵀ [R; m]: the clamp moment projected like the lever-arm moment
+      inertia->tail<3>() += h.G.transpose() * top_min_[i];
+      force->tail<3>() += h.G.transpose() * top_mg_[i];
+    }
   }
 }
 
@@ -228,10 +264,26 @@ bool StrongCoupling::Evaluate(const double* d, const double* v, const double* ab
   h_.Set(q, v + hull_offset_, abar + hull_offset_);
   const bool condensed = options_.solver == StcSolver::kCondensed;
   runner_->ForEach(num_lines(), [&](int i) {
-    LineSolver& L = *lines_[i];
     const PointMotion p = h_.Point(fairleads_[i]);
-    L.SetTopKinematics(p.x, p.v, p.a);
     const int o = offset_[i];
+    if (is_frame(i)) {
+      FrameLineSolver& F = *frames_[i];
+      F.SetTopKinematics(p.x, p.v, p.a);
+      F.SetTopRotation(h_.A.transpose() * A_ref_, h_.omega_g, h_.omegad_g);
+      line_ok_[i] = F.Evaluate(d + o, v + o, abar + o, inertia + o, force + o, w) ? 1 : 0;
+      if (w != nullptr && line_ok_[i]) {
+        Tf_[i] = h_.ClampJacobian(fairleads_[i]);
+        k_w_[i] = 0.0;
+        if (condensed) {
+          const Mat6& S = F.tangent_mode() == FrameLineSolver::TangentMode::kLu ? F.factorization().LastPivot()
+                                                                                : F.ldlt().LastPivot();
+          S_[i] = Tf_[i].transpose() * S * Tf_[i];
+        }
+      }
+      return;
+    }
+    LineSolver& L = *lines_[i];
+    L.SetTopKinematics(p.x, p.v, p.a);
     line_ok_[i] = L.Evaluate(d + o, v + o, abar + o, inertia + o, force + o, w) ? 1 : 0;
     if (w != nullptr && line_ok_[i]) {
       T_[i] = h_.PointJacobian(fairleads_[i]);
@@ -256,6 +308,16 @@ bool StrongCoupling::Evaluate(const double* d, const double* v, const double* ab
   timings_.line_evaluate += Seconds(t0, t1);
   bool ok = true;
   for (int i = 0; i < num_lines(); ++i) {
+    if (is_frame(i)) {
+      const Vec6& ti = frames_[i]->top_inertia();
+      const Vec6& tg = frames_[i]->top_g();
+      top_in_[i] = ti.head<3>();
+      top_g_[i] = tg.head<3>();
+      top_min_[i] = ti.tail<3>();
+      top_mg_[i] = tg.tail<3>();
+      ok = ok && line_ok_[i];
+      continue;
+    }
     if (lines_[i]->top_free()) {
       // The hull supplies −k_c (x_t − x_f) to the line: the reaction R_i of the header.
       top_in_[i].setZero();
@@ -280,6 +342,7 @@ bool StrongCoupling::Evaluate(const double* d, const double* v, const double* ab
     const Vec3 F = -(top_in_[i] + top_g_[i]);
     line_force_ += F;
     line_moment_ += (h_.A.transpose() * fairleads_[i]).cross(F);
+    if (is_frame(i)) line_moment_ -= top_min_[i] + top_mg_[i];
   }
   if (w == nullptr) {
     timings_.hull += Seconds(t1, Clock::now());
@@ -322,8 +385,20 @@ void StrongCoupling::Solve(double* rhs) {
   // With connection elements the top block is the top node's own right-hand side, and after the
   // sweep it holds y_i: the hull gains k T_iᵀ P_i y_i.
   runner_->ForEach(num_lines(), [&](int i) {
-    LineSolver& L = *lines_[i];
     Eigen::VectorXd& e = ext_[i];
+    if (is_frame(i)) {
+      const FrameLineSolver& F = *frames_[i];
+      const int n = F.num_dofs();
+      e.head(n) = Eigen::Map<const Eigen::VectorXd>(rhs + offset_[i], n);
+      e.tail<6>().setZero();
+      if (F.tangent_mode() == FrameLineSolver::TangentMode::kLu)
+        F.factorization().ForwardSubstitute(e.data());
+      else
+        F.ldlt().ForwardSubstitute(e.data());
+      g_[i] = Tf_[i].transpose() * e.tail<6>();
+      return;
+    }
+    LineSolver& L = *lines_[i];
     const int n = L.num_dofs();
     e.head(n) = Eigen::Map<const Eigen::VectorXd>(rhs + offset_[i], n);
     if (!L.top_free()) e.tail<3>().setZero();
@@ -341,8 +416,19 @@ void StrongCoupling::Solve(double* rhs) {
   const Vec6 dq = red_lu_.solve(b);
   Eigen::Map<Vec6>(rhs + hull_offset_) = dq;
   runner_->ForEach(num_lines(), [&](int i) {
-    LineSolver& L = *lines_[i];
     Eigen::VectorXd& e = ext_[i];
+    if (is_frame(i)) {
+      const FrameLineSolver& F = *frames_[i];
+      const int n = F.num_dofs();
+      e.tail<6>() = Tf_[i] * dq;
+      if (F.tangent_mode() == FrameLineSolver::TangentMode::kLu)
+        F.factorization().BackSubstituteFromLast(e.data());
+      else
+        F.ldlt().BackSubstituteFromLast(e.data());
+      Eigen::Map<Eigen::VectorXd>(rhs + offset_[i], n) = e.head(n);
+      return;
+    }
+    LineSolver& L = *lines_[i];
     const int n = L.num_dofs();
     if (L.top_free())
       e.tail<3>() = P_[i] * (e.tail<3>() + k_w_[i] * (T_[i] * dq));
@@ -359,12 +445,18 @@ void StrongCoupling::Solve(double* rhs) {
 
 double StrongCoupling::ReferenceForce() const {
   double r = hull_reference_force_;
-  for (const LineSolver* L : lines_) r = std::max(r, L->ReferenceForce());
+  for (int i = 0; i < num_lines(); ++i)
+    r = std::max(r, is_frame(i) ? frames_[i]->ReferenceForce() : lines_[i]->ReferenceForce());
   return r;
 }
 
 void StrongCoupling::AcceptStep() {
-  for (LineSolver* L : lines_) L->AcceptStep();
+  for (int i = 0; i < num_lines(); ++i) {
+    if (is_frame(i))
+      frames_[i]->AcceptStep();
+    else
+      lines_[i]->AcceptStep();
+  }
   hull_->AcceptStep(h_.State(), t_);
 }
 
@@ -374,24 +466,27 @@ void StrongCoupling::AcceptStep() {
 // block, then hull rows 0..k. Constraint: the last block is the last free node, coupled by K_If T
 // (K_If = upper[n_i - 1], the block to the top node), and the hull block is K_hh + Σ Tᵀ K_ff T
 // (K_ff = diag[n_i]). Connection element: the last block is the top node itself (diag includes
-// k I), coupled by −k T, and the hull block is K_hh + Σ k TᵀT (k = w_x k_c).
+// k I), coupled by −k T, and the hull block is K_hh + Σ k TᵀT (k = w_x k_c). A frame line has 6×6
+// blocks (B = 6 below) and is coupled by K_If T_f, its top adding T_fᵀ K_ff T_f to the hull block.
 void StrongCoupling::BuildGlobalPattern() {
   col_ptr_.assign(1, 0);
   row_index_.clear();
   for (int i = 0; i < num_lines(); ++i) {
-    const int nb = lines_[i]->num_dofs() / 3, o = offset_[i];
+    const int B = is_frame(i) ? 6 : 3;
+    const int nb = line_dofs(i) / B, o = offset_[i];
     for (int b = 0; b < nb; ++b)
-      for (int c = 0; c < 3; ++c) {
+      for (int c = 0; c < B; ++c) {
         if (b > 0)
-          for (int r = 0; r < 3; ++r) row_index_.push_back(o + 3 * (b - 1) + r);
-        for (int r = 0; r <= c; ++r) row_index_.push_back(o + 3 * b + r);
+          for (int r = 0; r < B; ++r) row_index_.push_back(o + B * (b - 1) + r);
+        for (int r = 0; r <= c; ++r) row_index_.push_back(o + B * b + r);
         col_ptr_.push_back(static_cast<int>(row_index_.size()));
       }
   }
   for (int k = 0; k < 6; ++k) {
     for (int i = 0; i < num_lines(); ++i) {
-      const int nb = lines_[i]->num_dofs() / 3;
-      for (int r = 0; r < 3; ++r) row_index_.push_back(offset_[i] + 3 * (nb - 1) + r);
+      const int B = is_frame(i) ? 6 : 3;
+      const int nb = line_dofs(i) / B;
+      for (int r = 0; r < B; ++r) row_index_.push_back(offset_[i] + B * (nb - 1) + r);
     }
     for (int r = 0; r <= k; ++r) row_index_.push_back(hull_offset_ + r);
     col_ptr_.push_back(static_cast<int>(row_index_.size()));
@@ -403,6 +498,18 @@ void StrongCoupling::FillGlobal() {
   double* x = cholmod_->values();
   Mat6 Khh = K_hh_;
   for (int i = 0; i < num_lines(); ++i) {
+    if (is_frame(i)) {
+      const auto& J = frames_[i]->tangent();
+      const int nb = frames_[i]->num_dofs() / 6;
+      for (int b = 0; b < nb; ++b)
+        for (int c = 0; c < 6; ++c) {
+          if (b > 0)
+            for (int r = 0; r < 6; ++r) *x++ = J.upper[b - 1](r, c);
+          for (int r = 0; r <= c; ++r) *x++ = J.diag[b](r, c);
+        }
+      Khh += Tf_[i].transpose() * J.diag[nb] * Tf_[i];
+      continue;
+    }
     const auto& J = lines_[i]->tangent();
     const int nb = lines_[i]->num_dofs() / 3;
     for (int b = 0; b < nb; ++b)
@@ -418,6 +525,13 @@ void StrongCoupling::FillGlobal() {
   }
   for (int k = 0; k < 6; ++k) {
     for (int i = 0; i < num_lines(); ++i) {
+      if (is_frame(i)) {
+        const auto& J = frames_[i]->tangent();
+        const int nb = frames_[i]->num_dofs() / 6;
+        const Vec6 col = J.upper[nb - 1] * Tf_[i].col(k);
+        for (int r = 0; r < 6; ++r) *x++ = col(r);
+        continue;
+      }
       const auto& J = lines_[i]->tangent();
       const int nb = lines_[i]->num_dofs() / 3;
       const Vec3 col = lines_[i]->top_free() ? Vec3(-k_w_[i] * T_[i].col(k)) : Vec3(J.upper[nb - 1] * T_[i].col(k));

@@ -47,6 +47,18 @@
 //              hull  (K_hh + Σ T_iᵀ (k I − k² P_i) T_i) δq = b_h + Σ k T_iᵀ P_i y_i,
 //              top   δx_t = P_i (y_i + k T_i δq), then the line's back substitution.
 //            (k I − k² P_i = k P_i S_i: the two springs S_i and k in series.)
+//
+// Frame lines (frame_line.h, top_end clamped; the constraint connection only): the top is a 6-DOF
+// clamp. Its position and the spin of its triad follow the hull, [δx_f; δφ_f] = T_f δq with
+//   T_f = [ I  −[r_f]× G ;  0  G ]   (6×6, GeneralizedHull::ClampJacobian),
+// the triad itself being Q_top = R Q_top,0, R = A(θ)ᵀ A(θ_ref) (θ_ref: the hull attitude at which the
+// lines' start shapes were built), with angular velocity ω_g and acceleration ω̇_g. The line reaction
+// is then a force R_i and a moment m_i at the top (the top node's force and moment rows of I + G), and
+// the hull's rotational equation gains Gᵀ (r_i × R_i + m_i). Everything above holds with 6×6 blocks:
+// the line's factorisation carries its top node as the last 6×6 block (FrameLineSolver::
+// EnableTopCoupling), S_i = T_fᵀ S T_f, g_i = T_fᵀ g, and the global matrix holds the line's 6×6
+// blocks, coupled to the hull by K_If T_f, with K_hh + T_fᵀ K_ff T_f. The frame line's tangent is
+// nonsymmetric (spins are not coordinates); `symmetric` uses its symmetric part, as for trusses.
 #include <array>
 #include <chrono>
 #include <limits>
@@ -57,6 +69,7 @@
 #include "engine/coupling/hull_kinematics.h"
 #include "engine/coupling/hull_model.h"
 #include "engine/integrators/newmark_family.h"
+#include "engine/line/frame_line.h"
 #include "engine/line/line_solver.h"
 #include "engine/solvers/cholmod_solver.h"
 
@@ -111,8 +124,12 @@ class StrongCoupling final : public NewmarkSystem {
  public:
   // lines[i] must have EnableTopCoupling() called with a mode matching options (done here).
   // fairleads_body[i]: line i's top in body coordinates (from the CG). All pointers outlive this.
+  // frames (empty, or one per line): frames[i] != nullptr makes line i that frame line (top clamped;
+  // EnableTopCoupling is called here; lines[i] is then ignored and may be null), its top triad turning
+  // by A(θ)ᵀ hull_reference_A, hull_reference_A = A(θ_ref) (see the header).
   StrongCoupling(std::vector<LineSolver*> lines, std::vector<Vec3> fairleads_body, HullModel* hull,
-                 LoadSchedule schedule, StcOptions options, ParallelRunner* runner);
+                 LoadSchedule schedule, StcOptions options, ParallelRunner* runner,
+                 std::vector<FrameLineSolver*> frames = {}, const Mat3& hull_reference_A = Mat3::Identity());
 
   // Initial DOF vectors from the lines' current positions/velocities and the hull state.
   Eigen::VectorXd InitialDisplacements(const RigidBodyState& hull) const;
@@ -121,6 +138,10 @@ class StrongCoupling final : public NewmarkSystem {
   RigidBodyState HullState(const Eigen::VectorXd& d, const Eigen::VectorXd& v) const;
 
   int num_lines() const { return static_cast<int>(lines_.size()); }
+  bool is_frame(int i) const { return !frames_.empty() && frames_[i] != nullptr; }
+  // DOF offset of line i in the coupled system, and its DOF count.
+  int line_offset(int i) const { return offset_[i]; }
+  int line_dofs(int i) const { return is_frame(i) ? frames_[i]->num_dofs() : lines_[i]->num_dofs(); }
   int hull_offset() const { return hull_offset_; }
   const StcTimings& timings() const { return timings_; }
   const StcOptions& options() const { return options_; }
@@ -160,6 +181,8 @@ class StrongCoupling final : public NewmarkSystem {
   LoadContext ContextAt(double t) const;
 
   std::vector<LineSolver*> lines_;
+  std::vector<FrameLineSolver*> frames_;  // empty, or per line (null: a truss line)
+  Mat3 A_ref_ = Mat3::Identity();         // A(θ_ref) for the frame lines' top rotation
   std::vector<Vec3> fairleads_;
   HullModel* hull_;
   LoadSchedule schedule_;
@@ -175,7 +198,9 @@ class StrongCoupling final : public NewmarkSystem {
   HullLoads loads_, loads_work_;
   Vec3 line_force_ = Vec3::Zero(), line_moment_ = Vec3::Zero();
   std::vector<Vec3> top_in_, top_g_;                    // per line, frozen for the hull tangent
+  std::vector<Vec3> top_min_, top_mg_;                  // per frame line: the top moments (0 for trusses)
   std::vector<Eigen::Matrix<double, 3, 6>> T_;           // per line at the last tangent
+  std::vector<Mat6> Tf_;                                 // per frame line: the 6×6 clamp T_f
   std::vector<Mat6> S_;                                  // per line condensed 6×6
   std::vector<Vec6> g_;                                  // per line condensed rhs
   std::vector<double> k_conn_;                           // per line k_c (0: constraint)

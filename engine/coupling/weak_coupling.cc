@@ -21,7 +21,9 @@ PointMotion PointOf(const RigidBodyState& s, const Vec3& X) {
 }
 }  // namespace
 
-StepResult AdvanceInSubsteps(LineSolver& line, double dt, int k) {
+namespace {
+template <class Line>
+StepResult AdvanceLineInSubsteps(Line& line, double dt, int k) {
   const double h = dt / k;
   StepResult total;
   for (int j = 0; j < k; ++j) {
@@ -37,6 +39,10 @@ StepResult AdvanceInSubsteps(LineSolver& line, double dt, int k) {
   }
   return total;
 }
+}  // namespace
+
+StepResult AdvanceInSubsteps(LineSolver& line, double dt, int k) { return AdvanceLineInSubsteps(line, dt, k); }
+StepResult AdvanceInSubsteps(FrameLineSolver& line, double dt, int k) { return AdvanceLineInSubsteps(line, dt, k); }
 
 std::vector<int> LineSubstepsFromDt(double hull_dt_s, const std::vector<double>& line_dt_s,
                                     const std::vector<std::string>& names, const std::string& path_prefix) {
@@ -86,9 +92,12 @@ class WeakCoupling::StageLoads final : public RigidBodyLoads {
 
 WeakCoupling::WeakCoupling(std::vector<LineSolver*> lines, std::vector<FairleadMotion*> tops,
                            std::vector<Vec3> fairleads_body, std::vector<int> substeps, HullModel* hull,
-                           LoadSchedule schedule, ParallelRunner* runner)
+                           LoadSchedule schedule, ParallelRunner* runner, std::vector<FrameLineSolver*> frames,
+                           std::vector<FairleadRotation*> rotations)
     : lines_(std::move(lines)),
       tops_(std::move(tops)),
+      frames_(std::move(frames)),
+      rotations_(std::move(rotations)),
       fairleads_(std::move(fairleads_body)),
       substeps_(std::move(substeps)),
       hull_(hull),
@@ -99,6 +108,10 @@ WeakCoupling::WeakCoupling(std::vector<LineSolver*> lines, std::vector<FairleadM
                  lines_.size() == substeps_.size(),
              "lines " << lines_.size() << " tops " << tops_.size() << " fairleads " << fairleads_.size());
   for (int k : substeps_) FPS_DEMAND(k >= 1, "substeps " << k);
+  FPS_DEMAND(frames_.empty() || (frames_.size() == lines_.size() && rotations_.size() == lines_.size()),
+             "frames " << frames_.size() << " rotations " << rotations_.size() << " lines " << lines_.size());
+  for (std::size_t i = 0; i < lines_.size(); ++i)
+    FPS_DEMAND(is_frame(static_cast<int>(i)) ? rotations_[i] != nullptr : lines_[i] != nullptr, "line " << i);
 }
 
 LoadContext WeakCoupling::ContextAt(double t) const {
@@ -111,13 +124,23 @@ LoadContext WeakCoupling::ContextAt(double t) const {
 }
 
 void WeakCoupling::PlaceFairleads(const RigidBodyState& s0) {
-  for (std::size_t i = 0; i < lines_.size(); ++i) tops_[i]->Hold(BodyPointPosition(s0, fairleads_[i]));
+  for (std::size_t i = 0; i < lines_.size(); ++i) {
+    tops_[i]->Hold(BodyPointPosition(s0, fairleads_[i]));
+    if (is_frame(static_cast<int>(i))) rotations_[i]->Hold(s0);
+  }
 }
 
 void WeakCoupling::ReduceLineLoads() {
   line_force_.setZero();
   line_moment_.setZero();
   for (std::size_t i = 0; i < lines_.size(); ++i) {
+    if (is_frame(static_cast<int>(i))) {
+      const FrameLineSolver& L = *frames_[i];
+      const Vec3 r = BodyPointPosition(state_, fairleads_[i]) - state_.position;
+      line_force_ += L.top_force();
+      line_moment_ += r.cross(L.top_force()) + L.top_moment();
+      continue;
+    }
     const Vec3& F = lines_[i]->top_force();
     const Vec3 r = BodyPointPosition(state_, fairleads_[i]) - state_.position;
     line_force_ += F;
@@ -140,10 +163,13 @@ WkcStepReport WeakCoupling::Step(double dt) {
   const auto t1 = Clock::now();
   timings_.hull += Seconds(t0, t1);
 
-  for (std::size_t i = 0; i < lines_.size(); ++i)
+  for (std::size_t i = 0; i < lines_.size(); ++i) {
     tops_[i]->SetSegment(t_, PointOf(s0, fairleads_[i]), t_new, PointOf(s1, fairleads_[i]));
+    if (is_frame(static_cast<int>(i))) rotations_[i]->SetSegment(t_, s0, t_new, s1);
+  }
   runner_->ForEach(static_cast<int>(lines_.size()), [&](int i) {
-    results_[i] = AdvanceInSubsteps(*lines_[i], dt, substeps_[i]);
+    results_[i] = is_frame(i) ? AdvanceInSubsteps(*frames_[i], dt, substeps_[i])
+                              : AdvanceInSubsteps(*lines_[i], dt, substeps_[i]);
   });
   const auto t2 = Clock::now();
   timings_.lines += Seconds(t1, t2);

@@ -8,6 +8,10 @@
 //   3. lines: each line advances with its own implicit integrator in k_i substeps of Δt/k_i (its own
 //      time step; subcycling) — independent, the parallel part (ParallelRunner);
 //   4. reduce: line top forces summed in line order into the force and moment about the CG at t_{n+1}.
+// Frame lines (frame_line.h) clamped to the hull: the top also turns with the hull, R(t) from
+// FairleadRotation (interpolated over the substeps as the position is), and the hull receives the
+// line's moment as well: M_CG += r_f × F + top_moment() (top_moment about the top node). A pinned
+// top follows the position only (its optional bend-stiffener spring turns with the hull).
 // Written as the loop above, the lag is: the hull step uses the line loads of the start of the step.
 #include <chrono>
 #include <string>
@@ -42,6 +46,7 @@ struct WkcStepReport {
 // Advances one line by dt in k equal substeps (stopping at the first failed one): the iterations
 // summed, the worst iteration count and cut count, and the last substep's status and norms.
 StepResult AdvanceInSubsteps(LineSolver& line, double dt, int k);
+StepResult AdvanceInSubsteps(FrameLineSolver& line, double dt, int k);
 
 std::vector<int> LineSubstepsFromDt(double hull_dt_s, const std::vector<double>& line_dt_s,
                                     const std::vector<std::string>& names,
@@ -52,9 +57,13 @@ class WeakCoupling {
   // tops[i] is the TopMotionSource line i was built with. substeps[i] >= 1: line i advances in
   // substeps[i] steps of dt/substeps[i] per hull step dt, each with its own Newmark/Newton solve
   // (LineSubstepsFromDt converts per-line time steps). All pointers outlive this.
+  // frames (empty, or one per line): frames[i] != nullptr runs line i as that frame line (lines[i] is
+  // then ignored and may be null), with its top position from tops[i] and its top rotation from
+  // rotations[i] (the sources it was built with).
   WeakCoupling(std::vector<LineSolver*> lines, std::vector<FairleadMotion*> tops,
                std::vector<Vec3> fairleads_body, std::vector<int> substeps, HullModel* hull,
-               LoadSchedule schedule, ParallelRunner* runner);
+               LoadSchedule schedule, ParallelRunner* runner, std::vector<FrameLineSolver*> frames = {},
+               std::vector<FairleadRotation*> rotations = {});
 
   // Holds every fairlead at the hull pose s0 (call before the lines' statics / StartDynamics).
   void PlaceFairleads(const RigidBodyState& s0);
@@ -72,6 +81,7 @@ class WeakCoupling {
   const WkcTimings& timings() const { return timings_; }
   const std::vector<int>& substeps() const { return substeps_; }
   const std::vector<StepResult>& line_results() const { return results_; }
+  bool is_frame(int i) const { return !frames_.empty() && frames_[i] != nullptr; }
   // The hull loads (without the lines) at the last RK4 stage evaluation at t_{n+1}-ish (diagnostic).
   const HullLoads& last_hull_loads() const { return last_loads_; }
 
@@ -82,6 +92,8 @@ class WeakCoupling {
 
   std::vector<LineSolver*> lines_;
   std::vector<FairleadMotion*> tops_;
+  std::vector<FrameLineSolver*> frames_;      // empty, or per line (null: a truss line)
+  std::vector<FairleadRotation*> rotations_;  // as frames_
   std::vector<Vec3> fairleads_;
   std::vector<int> substeps_;
   HullModel* hull_;

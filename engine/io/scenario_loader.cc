@@ -106,7 +106,6 @@ class Loader {
     LoadAnalysis(r.Child("analysis"));
     r.Finish();
     CheckHullAndCoupling(sink_, s_);
-    CheckFrameLinesLineOnly();
     return std::move(s_);
   }
 
@@ -594,23 +593,6 @@ class Loader {
       l.Finish();
       s_.lines.push_back(std::move(line));
     }
-  }
-
-  // Frame lines run in line-only analyses (no hull) for now: the couplings build truss lines, and
-  // would silently drop the bending stiffness (docs/frame-elements.md, coupling plan).
-  void CheckFrameLinesLineOnly() {
-    if (!s_.hull.present) return;
-    for (std::size_t i = 0; i < s_.lines.size(); ++i)
-      for (const auto& seg : s_.lines[i].segments) {
-        const LineTypeSpec* t = s_.FindLineType(seg.type);
-        if (t != nullptr && t->element == LineElementKind::kFrame) {
-          sink_.Add(InputProblem{seg.source.path + ".type",
-                                 "line type '" + t->name + "' is a frame (element: frame), which only "
-                                 "line-only scenarios (no hull) support so far",
-                                 sink_.file(), seg.source.line});
-          break;
-        }
-      }
   }
 
   void CheckInWater(MapReader& l, const std::string& key, const Vec3& p) {

@@ -88,6 +88,31 @@ FrameLineSolver::FrameLineSolver(const FrameLineModel& model, const FluidField* 
   for (auto* vec : {&work_d_, &work_v_, &work_a_, &work_i_, &work_g_, &work_r_}) vec->setZero(num_dofs());
 }
 
+void FrameLineSolver::SetShape(const std::vector<Vec3>& x) {
+  const std::vector<Mat3> Q0 = Q0_;  // outside the time loop: allocation is fine
+  SetPositions(x);
+  Q0_ = Q0;
+}
+
+void FrameLineSolver::MoveNodes(const std::vector<Vec3>& x) {
+  FPS_DEMAND(static_cast<int>(x.size()) == nn_, "positions " << x.size() << " for " << nn_ << " nodes");
+  x_ = x;
+  Q_ = Qc_;
+  for (auto* vec : {&v_, &abar_, &w_, &alpha_, &psi_base_, &psi_cur_}) std::fill(vec->begin(), vec->end(), Vec3::Zero());
+  top_x_ = x_.back();
+}
+
+void FrameLineSolver::EnableTopCoupling(TangentMode mode) {
+  FPS_DEMAND(model_.top_end == EndCondition::kClamped,
+             "line '" << model_.line.name << "': strong coupling needs a clamped top");
+  FPS_DEMAND(first_ + num_blocks_ == nn_ - 1, "clamped top: the last block is node " << nn_ - 2);
+  top_coupled_ = true;
+  tangent_mode_ = mode;
+  J_.Resize(num_blocks_ + 1);
+  lu_.Reserve(num_blocks_ + 1);
+  ldlt_.Reserve(num_blocks_ + 1);
+}
+
 void FrameLineSolver::SetPositions(const std::vector<Vec3>& x) {
   FPS_DEMAND(static_cast<int>(x.size()) == nn_, "positions " << x.size() << " for " << nn_ << " nodes");
   std::vector<Mat3> Q(nn_);
@@ -169,18 +194,20 @@ void FrameLineSolver::PrepareStep(double t_new, const double* d_last, const doub
     // The converged triads Qc_ belong to these rotation DOFs (AcceptStep): Q(d) = exp(d - d_n) Qc.
     if (has_frame_[j]) psi_base_[j] = Eigen::Map<const Vec3>(d_last + 6 * b + 3);
   }
-  if (top_ != nullptr) top_->Evaluate(t_new, &top_x_, &top_v_, &top_a_);
-  if (top_rotation_ != nullptr) top_rotation_->Evaluate(t_new, &top_R_, &top_w_, &top_alpha_);
+  if (top_ != nullptr && !top_coupled_) top_->Evaluate(t_new, &top_x_, &top_v_, &top_a_);
+  if (top_rotation_ != nullptr && !top_coupled_) top_rotation_->Evaluate(t_new, &top_R_, &top_w_, &top_alpha_);
   x_[nn_ - 1] = top_x_;
   UpdateFluid(t_new);
 }
 
 void FrameLineSolver::AddBlock(int r, int c, const Mat6& blk) {
-  const int br = r - first_, bc = c - first_;
-  if (br < 0 || br >= num_blocks_ || bc < 0 || bc >= num_blocks_) return;
+  // Blocks 0..num_blocks_-1 are the line's DOFs; in coupled mode block num_blocks_ is the top node,
+  // whose translations are the coupling's (not dummies).
+  const int br = r - first_, bc = c - first_, nb = J_.size();
+  if (br < 0 || br >= nb || bc < 0 || bc >= nb) return;
   Mat6 m = blk;
-  if (TranslationPrescribed(r)) m.topRows<3>().setZero();
-  if (TranslationPrescribed(c)) m.leftCols<3>().setZero();
+  if (TranslationPrescribed(r) && br < num_blocks_) m.topRows<3>().setZero();
+  if (TranslationPrescribed(c) && bc < num_blocks_) m.leftCols<3>().setZero();
   if (!has_frame_[r]) m.bottomRows<3>().setZero();
   if (!has_frame_[c]) m.rightCols<3>().setZero();
   if (br == bc)
@@ -273,14 +300,11 @@ bool FrameLineSolver::Evaluate(const double* d, const double* v, const double* a
     }
     max_tension = std::max(max_tension, std::abs(tension_[e]));
   }
-  // Rotary inertia, isotropic: moment j alpha.
+  // Rotary inertia, isotropic: moment j alpha (its tangent, w_m j I, is added after the J(psi)
+  // column factor below: alpha is the Newmark acceleration of d_rot itself, not a spin).
   for (int j = 0; j < nn_; ++j) {
     if (!has_frame_[j]) continue;
-    const double jr = model_.node_rotary_inertia_kg_m2[j];
-    in_[j].tail<3>() += jr * alpha_[j];
-    const int b = j - first_;
-    if (w != nullptr && b >= 0 && b < num_blocks_)
-      J_.diag[b].bottomRightCorner<3, 3>().diagonal().array() += w->mass * jr;
+    in_[j].tail<3>() += model_.node_rotary_inertia_kg_m2[j] * alpha_[j];
   }
   if (lm.seabed.enabled) {
     Mat3 kt;
@@ -321,8 +345,13 @@ bool FrameLineSolver::Evaluate(const double* d, const double* v, const double* a
         const Mat3 T = LeftJacobian(psi_cur_[j] - psi_base_[j]);
         J_.diag[b].rightCols<3>() = (J_.diag[b].rightCols<3>() * T).eval();
         if (b > 0) J_.upper[b - 1].rightCols<3>() = (J_.upper[b - 1].rightCols<3>() * T).eval();
-        if (b + 1 < num_blocks_) J_.lower[b].rightCols<3>() = (J_.lower[b].rightCols<3>() * T).eval();
+        if (b + 1 < J_.size()) J_.lower[b].rightCols<3>() = (J_.lower[b].rightCols<3>() * T).eval();
       }
+    }
+    for (int b = 0; b < J_.size(); ++b) {
+      const int j = first_ + b;
+      if (has_frame_[j])
+        J_.diag[b].bottomRightCorner<3, 3>().diagonal().array() += w->mass * model_.node_rotary_inertia_kg_m2[j];
     }
   }
   // Residual rows; dummy DOFs (prescribed translations of pinned ends, rotations of truss-only
@@ -343,7 +372,30 @@ bool FrameLineSolver::Evaluate(const double* d, const double* v, const double* a
   }
   reference_force_ = std::max({max_node_weight_, max_load_, 1e-3 * max_tension, 1.0});
   if (w == nullptr) return true;
-  return lu_.Factorize(J_);
+  return FactorizeTangent();
+}
+
+bool FrameLineSolver::FactorizeTangent() {
+  // Coupled mode: the condensation never inverts the top's pivot, so only its failure is accepted
+  // (a top node without frame elements has no rotational stiffness at all).
+  const int last = J_.size() - 1;
+  switch (tangent_mode_) {
+    case TangentMode::kLu: return lu_.Factorize(J_) || (top_coupled_ && lu_.failed_block() == last);
+    case TangentMode::kSymmetricLdlt:
+      SymmetrizeTangent();
+      return ldlt_.Factorize(J_) || (top_coupled_ && ldlt_.failed_block() == last);
+    case TangentMode::kSymmetricAssembleOnly: SymmetrizeTangent(); return true;
+  }
+  return false;
+}
+
+void FrameLineSolver::SymmetrizeTangent() {
+  // (J + J^T)/2 blockwise, as LineSolver::SymmetrizeTangent.
+  for (auto& d : J_.diag) d = 0.5 * (d + d.transpose()).eval();
+  for (std::size_t i = 0; i < J_.lower.size(); ++i) {
+    J_.lower[i] = 0.5 * (J_.lower[i] + J_.upper[i].transpose());
+    J_.upper[i] = J_.lower[i].transpose();
+  }
 }
 
 void FrameLineSolver::AcceptStep() {
@@ -396,6 +448,7 @@ bool FrameLineSolver::StartDynamics(const NewmarkParams& params, const NewtonSet
 }
 
 LineStaticsResult FrameLineSolver::SolveStatics(const StaticsSpec& spec, double t) {
+  FPS_DEMAND(!top_coupled_, "line '" << model_.line.name << "': statics after EnableTopCoupling");
   LineStaticsResult out;
   statics_ = true;
   allow_compression_ = true;  // as LineSolver::SolveStatics: clip checked after convergence

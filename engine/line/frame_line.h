@@ -86,6 +86,12 @@ class FrameLineSolver final : public NewmarkSystem {
   // curved start is bent.
   void SetPositions(const std::vector<Vec3>& x);
   void SetState(const std::vector<Vec3>& x, const std::vector<Mat3>& triads);
+  // Restarts from another shape without moving the clamps' reference triads Q_0 (the coupled statics'
+  // predictors; the clamped ends keep the orientation they were built with): MoveNodes keeps every
+  // node's triad, SetShape gives the nodes the zero-twist triads of the new shape (as SetPositions).
+  // Velocities zero.
+  void MoveNodes(const std::vector<Vec3>& x);
+  void SetShape(const std::vector<Vec3>& x);
   // A constant external load (force [N], moment [N m], global frame) at a node (tests, buoys, clamps).
   void SetNodalLoad(int node, const Vec3& force, const Vec3& moment);
 
@@ -115,9 +121,10 @@ class FrameLineSolver final : public NewmarkSystem {
   const Vec3& anchor_force() const { return anchor_force_; }
   const Vec3& anchor_moment() const { return anchor_moment_; }
 
-  // --- Coupling: the top's translation when top == nullptr, and the support's rotation when
-  // top_rotation == nullptr (R from the reference orientation, spatial w and alpha). Set before
-  // every step (they are read by PrepareStep and Evaluate).
+  // --- Coupling: the top's translation when top == nullptr (or with EnableTopCoupling), and the
+  // support's rotation when top_rotation == nullptr (or with EnableTopCoupling) (R from the reference
+  // orientation, spatial w and alpha). Set before every step (they are read by PrepareStep and
+  // Evaluate); in coupled mode before every Evaluate.
   void SetTopKinematics(const Vec3& x, const Vec3& v, const Vec3& a) {
     top_x_ = x;
     top_v_ = v;
@@ -129,12 +136,40 @@ class FrameLineSolver final : public NewmarkSystem {
     top_alpha_ = alpha;
   }
 
+  // --- Strong coupling (engine/coupling/strong_coupling.h): a top clamped to the hull ---
+  using TangentMode = LineSolver::TangentMode;
+  // Coupled mode (top_end clamped only): the tangent gains the top node as its last 6x6 block row and
+  // column (translations and the spin of its triad), so the factorisation's last pivot is the line's
+  // Schur complement onto its top, S = K_tt - K_tI K_II^-1 K_It (6x6), and the forward sweep
+  // condenses a right-hand side, exactly as LineSolver::EnableTopCoupling with 3x3 blocks. The top's
+  // columns are with respect to its spatial variations [dx; dphi] (no J(psi) factor: the coupling maps
+  // the hull's DOFs to them, dphi = G dtheta). The top's position and rotation then come from
+  // SetTopKinematics / SetTopRotation before every Evaluate, never from the sources. A top node
+  // without frame elements has a zero rotational part; its singular last pivot is accepted (the
+  // condensation does not invert it).
+  void EnableTopCoupling(TangentMode mode);
+  bool top_coupled() const { return top_coupled_; }
+  TangentMode tangent_mode() const { return tangent_mode_; }
+  const BlockTridiagonalLu<6>& factorization() const { return lu_; }
+  const BlockTridiagonalLdlt<6>& ldlt() const { return ldlt_; }
+  // Inertia and G at the top node from the last Evaluate ([force; moment]; their sum is the reaction
+  // the line needs from its support).
+  const Vec6& top_inertia() const { return in_[nn_ - 1]; }
+  const Vec6& top_g() const { return g_[nn_ - 1]; }
+  // The node of a DOF index of this system.
+  int NodeOfDof(int dof) const { return first_ + dof / 6; }
+
   // --- NewmarkSystem ---
   int num_dofs() const override { return 6 * num_blocks_; }
   void PrepareStep(double t_new, const double* d_last, const double* v_last) override;
   bool Evaluate(const double* d, const double* v, const double* abar, double* inertia,
                 double* force, const TangentWeights* w) override;
-  void Solve(double* rhs) override { lu_.Solve(rhs); }
+  void Solve(double* rhs) override {
+    if (tangent_mode_ == TangentMode::kSymmetricLdlt)
+      ldlt_.Solve(rhs);
+    else
+      lu_.Solve(rhs);
+  }
   double ReferenceForce() const override { return reference_force_; }
   void AcceptStep() override;
 
@@ -150,6 +185,8 @@ class FrameLineSolver final : public NewmarkSystem {
   bool TranslationPrescribed(int node) const { return node == 0 || node == nn_ - 1; }
   void AddBlock(int row_node, int col_node, const Mat6& blk);
   void ComputeBendingOutput();
+  void SymmetrizeTangent();
+  bool FactorizeTangent();
 
   FrameLineModel model_;
   const FluidField* fluid_;
@@ -174,8 +211,11 @@ class FrameLineSolver final : public NewmarkSystem {
   Vec3 anchor_force_ = Vec3::Zero(), anchor_moment_ = Vec3::Zero();
   double reference_force_ = 1.0, max_node_weight_ = 0.0, max_load_ = 0.0;
   bool statics_ = false, allow_compression_ = false;
+  bool top_coupled_ = false;
+  TangentMode tangent_mode_ = TangentMode::kLu;
   BlockTridiagonalMatrix<6> J_;
   BlockTridiagonalLu<6> lu_;
+  BlockTridiagonalLdlt<6> ldlt_;
   NewmarkIntegrator integrator_;
   Eigen::VectorXd work_d_, work_v_, work_a_, work_i_, work_g_, work_r_;
 };

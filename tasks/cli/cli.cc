@@ -59,6 +59,9 @@ Commands:
                                        (2 std) over the whole run and over the statistics window;
                                        run information
                scenario.expanded.yaml  the scenario with every default filled in
+               profile_<line>.csv      frame lines: tension, curvature and bending moment along the
+                                       line at every output sample; envelope_<line>.csv: their
+                                       max/min per node at the end (listed in summary.json)
              Files are written as *.part, flushed as the run goes, and renamed when it ends; a run
              killed part-way leaves timeseries.csv.part parseable up to its last line.
              With a hull: hull motions (x, y, z, roll, pitch, yaw, velocities), the lines' total
@@ -322,12 +325,28 @@ int CmdRun(const Args& a) {
   // Row: time, the channels, the step's Newton iterations (not a statistics channel).
   RunReport report(channels, window);
   std::vector<double> row(columns.size(), 0.0);
+  // Frame lines: profiles along the line at every output sample, envelopes at the end.
+  std::vector<int> frame_lines, frame_nodes;
+  std::vector<std::string> frame_names;
+  for (int i = 0; i < an->num_lines(); ++i)
+    if (an->is_frame(i)) {
+      frame_lines.push_back(i);
+      frame_names.push_back(an->line_name(i));
+      frame_nodes.push_back(an->built(i).model.num_nodes());
+    }
+  LineProfileFiles profiles(out, frame_lines, frame_names, frame_nodes);
+  engine::LineProfile profile;
   auto sample = [&](double t, long iters) {
     row[0] = t;
     an->SampleChannels(row.data() + 1);
     row.back() = static_cast<double>(iters);
     report.Add(t, row.data() + 1);
     out.AppendRow(row);
+    an->UpdateEnvelopes();
+    for (std::size_t k = 0; k < frame_lines.size(); ++k) {
+      an->SampleProfile(frame_lines[k], &profile);
+      profiles.Write(static_cast<int>(k), t, profile);
+    }
   };
 
   RunInfo info;
@@ -335,7 +354,7 @@ int CmdRun(const Args& a) {
   info.scenario = &sc;
   for (int i = 0; i < an->num_lines(); ++i)
     if (!an->StartDynamics(i)) {
-      info.failure = NumericalFailure{0.0, an->solver(i).model().name, -1, 0.0, "singular mass matrix at start"};
+      info.failure = NumericalFailure{0.0, an->line_name(i), -1, 0.0, "singular mass matrix at start"};
       break;
     }
 
@@ -355,14 +374,15 @@ int CmdRun(const Args& a) {
       info.newton_iterations_max = std::max(info.newton_iterations_max, r.max_iterations);
       info.step_cuts += r.cuts;
       if (!r.ok() && !info.failure) {
-        engine::LineSolver& s = an->solver(i);
+        const double t_line = an->line_time(i);
         char what[200];
         std::snprintf(what, sizeof what,
                       "%s in the step from t = %.6g s to %.6g s (%d step cut(s), %d Newton iterations; "
                       "norm = relative residual)",
-                      engine::ToString(r.status), s.time(), s.time() + dt / (1 << r.cuts), r.cuts, r.iterations);
-        info.failure = NumericalFailure{s.time() + dt / (1 << r.cuts), s.model().name,
-                                        r.worst_dof >= 0 ? s.NodeOfDof(r.worst_dof) : -1, r.residual_norm, what};
+                      engine::ToString(r.status), t_line, t_line + dt / (1 << r.cuts), r.cuts, r.iterations);
+        info.failure = NumericalFailure{t_line + dt / (1 << r.cuts), an->line_name(i),
+                                        r.worst_dof >= 0 ? an->line_node_of_dof(i, r.worst_dof) : -1,
+                                        r.residual_norm, what};
       }
     }
     info.newton_iterations_total += it;
@@ -385,10 +405,15 @@ int CmdRun(const Args& a) {
     j.Field("newton", ana.newton.modified ? "modified" : "full");
     j.EndObject();
   };
+  std::vector<const engine::LineEnvelope*> envelopes;
+  for (int i : frame_lines) envelopes.push_back(&an->envelope(i));
+  profiles.WriteEnvelopes(envelopes);
+  info.extra_outputs = profiles.files();
   auto sections = [&](JsonWriter& j) {
     j.Key("statics").BeginArray();
     for (const auto& r : statics) WriteStaticsJson(j, r);
     j.EndArray();
+    if (!frame_lines.empty()) profiles.Summary(j);
   };
   return FinishRun(out, report, info, run_fields, sections);
 }

@@ -141,11 +141,27 @@ int RunCoupled(const engine::Scenario& sc, const CoupledRunOptions& o) {
 
   RunReport report(channels, o.stats_window);
   std::vector<double> row(columns.size(), 0.0);
+  // Frame lines: profiles along the line at every output sample, envelopes at the end.
+  std::vector<int> frame_lines, frame_nodes;
+  std::vector<std::string> frame_names;
+  for (int i = 0; i < sys->num_lines(); ++i)
+    if (sys->is_frame(i)) {
+      frame_lines.push_back(i);
+      frame_names.push_back(sys->line_name(i));
+      frame_nodes.push_back(sys->line_model(i).num_nodes());
+    }
+  LineProfileFiles profiles(out, frame_lines, frame_names, frame_nodes);
+  engine::LineProfile profile;
   auto sample = [&](double t) {
     row[0] = t;
     sys->SampleChannels(row.data() + 1);
     report.Add(t, row.data() + 1);
     out.AppendRow(row);
+    sys->UpdateEnvelopes();
+    for (std::size_t k = 0; k < frame_lines.size(); ++k) {
+      sys->SampleProfile(frame_lines[k], &profile);
+      profiles.Write(static_cast<int>(k), t, profile);
+    }
   };
 
   RunInfo info;
@@ -182,10 +198,8 @@ int RunCoupled(const engine::Scenario& sc, const CoupledRunOptions& o) {
                     engine::ToString(rep.result.status), t_before, rep.result.cuts, rep.result.iterations);
       NumericalFailure f;
       f.time_s = t_before + dt;
-      f.line = rep.failed_line >= 0 ? sys->line(rep.failed_line).model().name : "coupled system";
-      f.node = rep.failed_line >= 0 && rep.result.worst_dof >= 0 && sys->coupling() == engine::CouplingKind::kWkc
-                   ? sys->line(rep.failed_line).NodeOfDof(rep.result.worst_dof)
-                   : -1;
+      f.line = rep.failed_line >= 0 ? sys->line_name(rep.failed_line) : "coupled system";
+      f.node = rep.failed_node;
       f.norm = rep.result.residual_norm;
       f.what = what;
       info.failure = f;
@@ -205,8 +219,13 @@ int RunCoupled(const engine::Scenario& sc, const CoupledRunOptions& o) {
     for (const auto& [name, secs] : sys->PhaseTimes()) j.Field(name, secs);
     j.EndObject();
   };
+  std::vector<const engine::LineEnvelope*> envelopes;
+  for (int i : frame_lines) envelopes.push_back(&sys->envelope(i));
+  profiles.WriteEnvelopes(envelopes);
+  info.extra_outputs = profiles.files();
   auto sections = [&](JsonWriter& j) {
     if (st) WriteStatics(j, *st);
+    if (!frame_lines.empty()) profiles.Summary(j);
   };
   if (trace) {
     trace->Flush(*recorder);

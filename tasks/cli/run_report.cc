@@ -187,6 +187,102 @@ void ProgressLine::Clear() {
   if (on_) std::fprintf(stderr, "\r%80s\r", "");
 }
 
+namespace {
+std::string FileSafe(const std::string& name) {
+  std::string s = name;
+  for (char& c : s)
+    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '-' && c != '_' && c != '.') c = '_';
+  return s;
+}
+}  // namespace
+
+LineProfileFiles::LineProfileFiles(engine::RunOutput& out, std::vector<int> lines, std::vector<std::string> names,
+                                   const std::vector<int>& num_nodes)
+    : lines_(std::move(lines)), names_(std::move(names)) {
+  int max_nodes = 0;
+  for (std::size_t k = 0; k < lines_.size(); ++k) {
+    profile_files_.push_back("profile_" + FileSafe(names_[k]) + ".csv");
+    envelope_files_.push_back("envelope_" + FileSafe(names_[k]) + ".csv");
+    handles_.push_back(out.OpenCsv(profile_files_.back(),
+                                   {"time_s", "node", "s_m", "tension_N", "curvature_1_m", "moment_Nm"}));
+    max_nodes = std::max(max_nodes, num_nodes[k]);
+  }
+  rows_.assign(static_cast<std::size_t>(6 * max_nodes), 0.0);
+  out_ = &out;
+}
+
+void LineProfileFiles::Write(int k, double t_s, const engine::LineProfile& p) {
+  const int nn = static_cast<int>(p.s_m.size());
+  for (int j = 0; j < nn; ++j) {
+    double* r = rows_.data() + 6 * j;
+    r[0] = t_s;
+    r[1] = j;
+    r[2] = p.s_m[j];
+    r[3] = p.tension_N[j];
+    r[4] = p.curvature_1_m[j];
+    r[5] = p.moment_Nm[j];
+  }
+  out_->AppendRows(handles_[k], rows_.data(), nn);
+}
+
+void LineProfileFiles::WriteEnvelopes(const std::vector<const engine::LineEnvelope*>& envelopes) {
+  envelopes_.clear();
+  for (std::size_t k = 0; k < lines_.size(); ++k) {
+    const engine::LineEnvelope& e = *envelopes[k];
+    envelopes_.push_back(e);
+    std::string text = "node,s_m,tension_min_N,tension_max_N,curvature_max_1_m,moment_max_Nm\n";
+    char buf[200];
+    for (std::size_t j = 0; j < e.s_m.size(); ++j) {
+      // No sample (a run that failed before its first output): empty fields, as a CSV's missing value.
+      if (e.samples == 0) {
+        std::snprintf(buf, sizeof buf, "%zu,%.10g,,,,\n", j, e.s_m[j]);
+      } else {
+        std::snprintf(buf, sizeof buf, "%zu,%.10g,%.10g,%.10g,%.10g,%.10g\n", j, e.s_m[j], e.tension_min_N[j],
+                      e.tension_max_N[j], e.curvature_max_1_m[j], e.moment_max_Nm[j]);
+      }
+      text += buf;
+    }
+    out_->WriteFile(envelope_files_[k], text);
+  }
+}
+
+void LineProfileFiles::Summary(engine::JsonWriter& j) const {
+  j.Key("line_profiles").BeginArray();
+  for (std::size_t k = 0; k < lines_.size(); ++k) {
+    j.BeginObject().Field("line", names_[k]).Field("profile_file", profile_files_[k]);
+    j.Field("envelope_file", envelope_files_[k]);
+    if (k < envelopes_.size()) {
+      const engine::LineEnvelope& e = envelopes_[k];
+      j.Field("nodes", static_cast<int>(e.s_m.size())).Field("samples", e.samples);
+      // Extremes along the line and where (unstretched arclength from the anchor).
+      auto extreme = [&](const char* name, const std::vector<double>& v, bool max) {
+        std::size_t at = 0;
+        for (std::size_t n = 1; n < v.size(); ++n)
+          if (max ? v[n] > v[at] : v[n] < v[at]) at = n;
+        j.Key(name).BeginObject();
+        j.Field("value", e.samples > 0 && !v.empty() ? v[at] : std::nan(""));
+        j.Field("s_m", v.empty() ? std::nan("") : e.s_m[at]).Field("node", static_cast<int>(at));
+        j.EndObject();
+      };
+      extreme("tension_max_N", e.tension_max_N, true);
+      extreme("tension_min_N", e.tension_min_N, false);
+      extreme("curvature_max_1_m", e.curvature_max_1_m, true);
+      extreme("moment_max_Nm", e.moment_max_Nm, true);
+    }
+    j.EndObject();
+  }
+  j.EndArray();
+}
+
+std::vector<std::string> LineProfileFiles::files() const {
+  std::vector<std::string> f;
+  for (std::size_t k = 0; k < lines_.size(); ++k) {
+    f.push_back(profile_files_[k]);
+    f.push_back(envelope_files_[k]);
+  }
+  return f;
+}
+
 int FinishRun(engine::RunOutput& out, const RunReport& report, const RunInfo& info,
               const RunReport::JsonSection& run_fields, const RunReport::JsonSection& sections) {
   out.WriteFile("summary.json", report.SummaryJson(info, run_fields, sections));
@@ -204,7 +300,10 @@ int FinishRun(engine::RunOutput& out, const RunReport& report, const RunInfo& in
   std::printf("Newton: %ld iterations in all, at most %d in a step, %d step cut(s)\n", info.newton_iterations_total,
               info.newton_iterations_max, info.step_cuts);
   report.PrintTable(stdout);
-  std::printf("Outputs: %s/{timeseries.csv, summary.json, scenario.expanded.yaml}\n", out.dir().c_str());
+  std::string extra;
+  for (const auto& f : info.extra_outputs) extra += ", " + f;
+  std::printf("Outputs: %s/{timeseries.csv, summary.json, scenario.expanded.yaml%s}\n", out.dir().c_str(),
+              extra.c_str());
   return kExitOk;
 }
 

@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "engine/core/error.h"
+#include "engine/coupling/line_analysis.h"
 #include "engine/io/json_writer.h"
 #include "engine/io/run_output.h"
 #include "engine/io/scenario.h"
@@ -49,6 +50,45 @@ struct RunInfo {
   int newton_iterations_max = 0;
   int step_cuts = 0;
   std::optional<NumericalFailure> failure;
+  std::vector<std::string> extra_outputs;  // further files in the output directory (listed at the end)
+};
+
+// The along-the-line outputs of the frame lines of a run (line-only or coupled), beside the time
+// series in the run's directory:
+//   profile_<line>.csv   columns time_s, node, s_m, tension_N, curvature_1_m, moment_Nm: one row per
+//                        node (anchor first; s_m the unstretched arclength from the anchor) per output
+//                        sample, flushed after every sample, so a killed run leaves whole samples up to
+//                        its last line (as profile_<line>.csv.part);
+//   envelope_<line>.csv  columns node, s_m, tension_min_N, tension_max_N, curvature_max_1_m,
+//                        moment_max_Nm: per node over all samples, written when the run ends (also after
+//                        a failure, over the samples up to it).
+// tension_N is the effective tension (the mean of the adjacent elements'), curvature and moment the
+// magnitudes of the bending curvature and moment vectors (FrameLineSolver). summary.json lists them
+// under "line_profiles" with each envelope's extremes along the line and their arclengths.
+// <line> is the line's name with characters other than letters, digits, '-', '_' and '.' as '_'.
+class LineProfileFiles {
+ public:
+  // Opens one profile file per line of `lines` (indices into the run's lines; names[k] and
+  // num_nodes[k] for lines[k]).
+  LineProfileFiles(engine::RunOutput& out, std::vector<int> lines, std::vector<std::string> names,
+                   const std::vector<int>& num_nodes);
+  const std::vector<int>& lines() const { return lines_; }
+  // Appends line k's (= lines()[k]) profile at t_s. No allocation.
+  void Write(int k, double t_s, const engine::LineProfile& p);
+  // Writes the envelope files (envelopes[k] of lines()[k]) and remembers them for Summary.
+  void WriteEnvelopes(const std::vector<const engine::LineEnvelope*>& envelopes);
+  // The "line_profiles" array of summary.json.
+  void Summary(engine::JsonWriter& j) const;
+  // The file names, for the end-of-run listing.
+  std::vector<std::string> files() const;
+
+ private:
+  std::vector<int> lines_;
+  std::vector<std::string> names_, profile_files_, envelope_files_;
+  std::vector<int> handles_;
+  std::vector<engine::LineEnvelope> envelopes_;  // copies taken by WriteEnvelopes
+  std::vector<double> rows_;                     // sized for the longest line
+  engine::RunOutput* out_ = nullptr;
 };
 
 class RunReport {
