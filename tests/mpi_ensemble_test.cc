@@ -12,20 +12,13 @@
 #include <filesystem>
 #include <sstream>
 
+#include "tasks/report/cli_helpers.h"
 #include "tests/support/cli_runner.h"
 
 namespace fps::test {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string FindMpirun() {
-  const char* path = std::getenv("PATH");
-  std::stringstream ss(path ? path : "");
-  for (std::string d; std::getline(ss, d, ':');)
-    if (access((fs::path(d) / "mpirun").c_str(), X_OK) == 0) return (fs::path(d) / "mpirun").string();
-  return "";
-}
 
 // As root OpenMPI needs --allow-run-as-root; --oversubscribe lets 2 ranks share fewer cores.
 std::string Mpirun(const std::string& mpirun) { return mpirun + " --allow-run-as-root --oversubscribe -np 2 "; }
@@ -34,7 +27,7 @@ void SkipWithoutMpi(std::string* mpirun) {
 #ifndef FPS_HAVE_MPI
   GTEST_SKIP() << "fpsflow was built without MPI (CMake found no MPI): the MPI dispatch is not compiled";
 #endif
-  *mpirun = FindMpirun();
+  *mpirun = tasks::FindOnPath("mpirun");
   if (mpirun->empty()) GTEST_SKIP() << "mpirun is not on PATH (Debian: openmpi-bin); MPI ensemble not tested";
 }
 

@@ -16,6 +16,7 @@
 #include <sstream>
 
 #include "engine/io/scenario_loader.h"
+#include "tasks/report/cli_helpers.h"
 #include "tests/support/cli_runner.h"
 
 namespace fps::tasks {
@@ -94,19 +95,11 @@ TEST(DistributedWeakCoupling, PartsGiveTheSerialRunBitForBit) {
   }
 }
 
-std::string FindMpirun() {
-  const char* path = std::getenv("PATH");
-  std::stringstream ss(path ? path : "");
-  for (std::string dir; std::getline(ss, dir, ':');)
-    if (access((fs::path(dir) / "mpirun").c_str(), X_OK) == 0) return (fs::path(dir) / "mpirun").string();
-  return "";
-}
-
 TEST(MpiSystem, TwoRanksGiveTheSerialWeakCouplingRun) {
 #ifndef FPS_HAVE_MPI
   GTEST_SKIP() << "fpsflow was built without MPI (CMake found no MPI)";
 #endif
-  const std::string mpirun = FindMpirun();
+  const std::string mpirun = FindOnPath("mpirun");
   if (mpirun.empty()) GTEST_SKIP() << "mpirun is not on PATH (Debian: openmpi-bin)";
   const fs::path serial = test::FreshTempDir("mpi_system", "serial"), mpi = test::FreshTempDir("mpi_system", "mpi");
   const std::string sc = test::SourcePath("scenarios/ensemble/moored_column_sea.yaml");

@@ -19,16 +19,36 @@ const char* ToString(StcConnection c) {
   return c == StcConnection::kStiffElement ? "stiff-element" : "constraint";
 }
 
+template <class Pack, class Unpack>
+void StrongCoupling::Exchange(int width, Pack&& pack, Unpack&& unpack) {
+  const auto t0 = Clock::now();
+  for (std::size_t k = 0; k < local_.size(); ++k) pack(local_[k], send_.data() + k * width);
+  reduction_->GatherLines(send_.data(), width, recv_.data());
+  for (int i = 0; i < num_lines(); ++i) unpack(i, static_cast<const double*>(recv_.data() + i * width));
+  timings_.exchange += Seconds(t0, Clock::now());
+  ++timings_.exchanges;
+}
+
 StrongCoupling::StrongCoupling(std::vector<LineSolver*> lines, std::vector<Vec3> fairleads_body,
                                HullModel* hull, LoadSchedule schedule, StcOptions options,
-                               ParallelRunner* runner)
+                               ParallelRunner* runner, StcReduction* reduction)
     : lines_(std::move(lines)),
       fairleads_(std::move(fairleads_body)),
       hull_(hull),
       schedule_(schedule),
       options_(options),
-      runner_(runner) {
+      runner_(runner),
+      reduction_(reduction) {
   FPS_DEMAND(lines_.size() == fairleads_.size(), lines_.size() << " lines, " << fairleads_.size() << " fairleads");
+  for (int i = 0; i < num_lines(); ++i)
+    if (lines_[i] != nullptr) local_.push_back(i);
+  if (reduction_ != nullptr) {
+    FPS_DEMAND(options_.solver == StcSolver::kCondensed, "lines over processes need the condensed solver");
+    FPS_DEMAND(reduction_->num_lines() == num_lines() && reduction_->local_lines() == local_,
+               "the reduction's lines are not the ones given");
+  } else {
+    FPS_DEMAND(static_cast<int>(local_.size()) == num_lines(), "a null line needs a reduction");
+  }
   FPS_DEMAND(options_.symmetric || options_.solver == StcSolver::kCondensed,
              "the global Cholesky solver needs the symmetric tangent");
   const auto mode = !options_.symmetric ? LineSolver::TangentMode::kLu
@@ -39,19 +59,21 @@ StrongCoupling::StrongCoupling(std::vector<LineSolver*> lines, std::vector<Vec3>
              "connection stiffness factor " << options_.connection_stiffness_factor);
   const int n = num_lines();
   int off = 0;
-  for (int i = 0; i < n; ++i) {
+  k_conn_.assign(n, 0.0);
+  offset_.assign(n, -1);
+  ext_.resize(n);
+  for (int i : local_) {
     if (springs) {
       const ElementProps& top = lines_[i]->model().elements.back();
-      k_conn_.push_back(options_.connection_stiffness_factor * top.EA / top.L0);
-      lines_[i]->EnableTopSpring(mode, k_conn_.back());
+      k_conn_[i] = options_.connection_stiffness_factor * top.EA / top.L0;
+      lines_[i]->EnableTopSpring(mode, k_conn_[i]);
     } else {
-      k_conn_.push_back(0.0);
       lines_[i]->EnableTopCoupling(mode);
     }
-    offset_.push_back(off);
+    offset_[i] = off;
     off += lines_[i]->num_dofs();
     // The line's factorisation spans its unknowns, plus the top node with the constraint.
-    ext_.emplace_back(Eigen::VectorXd::Zero(lines_[i]->num_dofs() + (springs ? 0 : 3)));
+    ext_[i] = Eigen::VectorXd::Zero(lines_[i]->num_dofs() + (springs ? 0 : 3));
   }
   k_w_.assign(n, 0.0);
   P_.assign(n, Mat3::Zero());
@@ -63,11 +85,35 @@ StrongCoupling::StrongCoupling(std::vector<LineSolver*> lines, std::vector<Vec3>
   S_.assign(n, Mat6::Zero());
   g_.assign(n, Vec6::Zero());
   line_ok_.assign(n, 1);
+  ref_.assign(n, 0.0);
+  norms_.assign(n, {0.0, 0.0, 0.0, 0.0});
+  system_offset_.assign(n + 1, 0);
+  if (reduction_ != nullptr) {
+    send_.assign(local_.size() * StcReduction::kMaxWidth, 0.0);
+    recv_.assign(static_cast<std::size_t>(n) * StcReduction::kMaxWidth, 0.0);
+    std::vector<int> dofs(n, 0);
+    Exchange(
+        1, [&](int i, double* x) { x[0] = lines_[i]->num_dofs(); },
+        [&](int i, const double* x) { dofs[i] = static_cast<int>(x[0]); });
+    for (int i = 0; i < n; ++i) system_offset_[i + 1] = system_offset_[i] + dofs[i];
+  } else {
+    for (int i = 0; i < n; ++i) system_offset_[i + 1] = system_offset_[i] + lines_[i]->num_dofs();
+  }
   hull_reference_force_ = std::max(1.0, 1e-6 * hull_->properties().mass_kg * 9.81);
   if (options_.solver == StcSolver::kGlobal) {
     cholmod_ = std::make_unique<CholmodSolver>();
     BuildGlobalPattern();
   }
+}
+
+int StrongCoupling::LineOfSystemDof(int dof, int* line_dof) const {
+  for (int i = 0; i < num_lines(); ++i)
+    if (dof >= system_offset_[i] && dof < system_offset_[i + 1]) {
+      if (line_dof != nullptr) *line_dof = dof - system_offset_[i];
+      return i;
+    }
+  if (line_dof != nullptr) *line_dof = dof - system_hull_offset();
+  return -1;
 }
 
 LoadContext StrongCoupling::ContextAt(double t) const {
@@ -81,7 +127,7 @@ LoadContext StrongCoupling::ContextAt(double t) const {
 
 Eigen::VectorXd StrongCoupling::InitialDisplacements(const RigidBodyState& s) const {
   Eigen::VectorXd d(num_dofs_);
-  for (int i = 0; i < num_lines(); ++i) {
+  for (int i : local_) {
     const int n = lines_[i]->num_dofs();
     d.segment(offset_[i], n) = lines_[i]->FreeDofs(lines_[i]->positions());
     // A connection element starts stretched by the line's top force F (k_c u = F, u = F / k_c), or
@@ -103,7 +149,7 @@ Eigen::VectorXd StrongCoupling::InitialDisplacements(const RigidBodyState& s) co
 
 Eigen::VectorXd StrongCoupling::InitialVelocities(const RigidBodyState& s) const {
   Eigen::VectorXd v(num_dofs_);
-  for (int i = 0; i < num_lines(); ++i) {
+  for (int i : local_) {
     const int n = lines_[i]->num_dofs();
     v.segment(offset_[i], n) = lines_[i]->FreeDofs(lines_[i]->velocities());
     if (lines_[i]->top_free()) v.segment<3>(offset_[i] + n - 3) = BodyPointVelocity(s, fairleads_[i]);
@@ -128,7 +174,8 @@ void StrongCoupling::PrepareStep(double t_new, const double* d_last, const doubl
   static constexpr double kZero6[6] = {0, 0, 0, 0, 0, 0};
   GeneralizedHull h;
   h.Set(d_last + hull_offset_, v_last + hull_offset_, kZero6);
-  runner_->ForEach(num_lines(), [&](int i) {
+  runner_->ForEach(static_cast<int>(local_.size()), [&](int k) {
+    const int i = local_[k];
     const PointMotion p = h.Point(fairleads_[i]);
     lines_[i]->SetTopKinematics(p.x, p.v, p.a);
     lines_[i]->PrepareStep(t_new, d_last + offset_[i], v_last + offset_[i]);
@@ -227,7 +274,8 @@ bool StrongCoupling::Evaluate(const double* d, const double* v, const double* ab
   const double* q = d + hull_offset_;
   h_.Set(q, v + hull_offset_, abar + hull_offset_);
   const bool condensed = options_.solver == StcSolver::kCondensed;
-  runner_->ForEach(num_lines(), [&](int i) {
+  runner_->ForEach(static_cast<int>(local_.size()), [&](int k) {
+    const int i = local_[k];
     LineSolver& L = *lines_[i];
     const PointMotion p = h_.Point(fairleads_[i]);
     L.SetTopKinematics(p.x, p.v, p.a);
@@ -252,10 +300,8 @@ bool StrongCoupling::Evaluate(const double* d, const double* v, const double* ab
       }
     }
   });
-  const auto t1 = Clock::now();
-  timings_.line_evaluate += Seconds(t0, t1);
-  bool ok = true;
-  for (int i = 0; i < num_lines(); ++i) {
+  timings_.line_evaluate += Seconds(t0, Clock::now());
+  for (int i : local_) {
     if (lines_[i]->top_free()) {
       // The hull supplies −k_c (x_t − x_f) to the line: the reaction R_i of the header.
       top_in_[i].setZero();
@@ -264,10 +310,35 @@ bool StrongCoupling::Evaluate(const double* d, const double* v, const double* ab
       top_in_[i] = lines_[i]->top_inertia();
       top_g_[i] = lines_[i]->top_g();
     }
-    ok = ok && line_ok_[i];
+    ref_[i] = lines_[i]->ReferenceForce();
   }
-  if (!ok) return false;
+  if (reduction_ != nullptr) {
+    // Every line's reaction, reference force and status (and with a tangent its 6×6 block): slot =
+    // top_in (3), top_g (3), ok, reference force [, S_i column-major (36)].
+    const bool blocks = w != nullptr && condensed;
+    Exchange(
+        blocks ? 44 : 8,
+        [&](int i, double* x) {
+          Vec3::Map(x) = top_in_[i];
+          Vec3::Map(x + 3) = top_g_[i];
+          x[6] = line_ok_[i];
+          x[7] = ref_[i];
+          if (blocks) Mat6::Map(x + 8) = S_[i];
+        },
+        [&](int i, const double* x) {
+          top_in_[i] = Eigen::Map<const Vec3>(x);
+          top_g_[i] = Eigen::Map<const Vec3>(x + 3);
+          line_ok_[i] = x[6] != 0.0 ? 1 : 0;
+          ref_[i] = x[7];
+          if (blocks) S_[i] = Eigen::Map<const Mat6>(x + 8);
+        });
+  }
+  failed_line_ = -1;
+  for (int i = 0; i < num_lines() && failed_line_ < 0; ++i)
+    if (!line_ok_[i]) failed_line_ = i;
+  if (failed_line_ >= 0) return false;
 
+  const auto t1 = Clock::now();  // the hull phase (after the exchange, which is timed on its own)
   const LoadContext ctx = ContextAt(t_);
   Vec6 hi, hf;
   HullParts(h_, ctx, &hi, &hf);
@@ -311,6 +382,7 @@ bool StrongCoupling::Evaluate(const double* d, const double* v, const double* ab
 
 void StrongCoupling::Solve(double* rhs) {
   const auto t0 = Clock::now();
+  const double exchange0 = timings_.exchange;  // the exchange below is timed on its own
   ++timings_.solves;
   if (options_.solver == StcSolver::kGlobal) {
     cholmod_->Solve(rhs);
@@ -321,7 +393,8 @@ void StrongCoupling::Solve(double* rhs) {
   // g = -K_fI K_II⁻¹ b_I, and the hull equation gains Tᵀ g (see the header).
   // With connection elements the top block is the top node's own right-hand side, and after the
   // sweep it holds y_i: the hull gains k T_iᵀ P_i y_i.
-  runner_->ForEach(num_lines(), [&](int i) {
+  runner_->ForEach(static_cast<int>(local_.size()), [&](int k) {
+    const int i = local_[k];
     LineSolver& L = *lines_[i];
     Eigen::VectorXd& e = ext_[i];
     const int n = L.num_dofs();
@@ -336,11 +409,16 @@ void StrongCoupling::Solve(double* rhs) {
     else
       g_[i] = T_[i].transpose() * e.tail<3>();
   });
+  if (reduction_ != nullptr)
+    Exchange(
+        6, [&](int i, double* x) { Vec6::Map(x) = g_[i]; },
+        [&](int i, const double* x) { g_[i] = Eigen::Map<const Vec6>(x); });
   Vec6 b = Eigen::Map<const Vec6>(rhs + hull_offset_);
   for (int i = 0; i < num_lines(); ++i) b += g_[i];
   const Vec6 dq = red_lu_.solve(b);
   Eigen::Map<Vec6>(rhs + hull_offset_) = dq;
-  runner_->ForEach(num_lines(), [&](int i) {
+  runner_->ForEach(static_cast<int>(local_.size()), [&](int k) {
+    const int i = local_[k];
     LineSolver& L = *lines_[i];
     Eigen::VectorXd& e = ext_[i];
     const int n = L.num_dofs();
@@ -354,18 +432,84 @@ void StrongCoupling::Solve(double* rhs) {
       L.ldlt().BackSubstituteFromLast(e.data());
     Eigen::Map<Eigen::VectorXd>(rhs + offset_[i], n) = e.head(n);
   });
-  timings_.solve += Seconds(t0, Clock::now());
+  timings_.solve += Seconds(t0, Clock::now()) - (timings_.exchange - exchange0);
 }
 
 double StrongCoupling::ReferenceForce() const {
+  // ref_: every line's LineSolver::ReferenceForce() at the last Evaluate (gathered with a reduction).
   double r = hull_reference_force_;
-  for (const LineSolver* L : lines_) r = std::max(r, L->ReferenceForce());
+  for (double f : ref_) r = std::max(r, f);
   return r;
 }
 
 void StrongCoupling::AcceptStep() {
-  for (LineSolver* L : lines_) L->AcceptStep();
+  for (int i : local_) lines_[i]->AcceptStep();
   hull_->AcceptStep(h_.State(), t_);
+}
+
+namespace {
+
+// Over x[0..n): Σ x_k² summed in index order, max |x_k| (a NaN wins over any number) and the index
+// of its first occurrence (-1 when n = 0, with max −1), and the same max of dx (when not null).
+// Plain sequential loops: the result does not depend on where the segment lies in memory (a
+// vectorised reduction groups the terms by the address's alignment), so a line gives the same bits
+// in the single-process DOF vector and in a part's.
+std::array<double, 4> SegmentNorms(const double* x, const double* dx, int n) {
+  auto larger = [](double a, double m) { return a > m || (std::isnan(a) && !std::isnan(m)); };
+  double sq = 0.0, m = -1.0, mi = 0.0;
+  int worst = -1;
+  for (int k = 0; k < n; ++k) {
+    sq += x[k] * x[k];
+    const double a = std::abs(x[k]);
+    if (larger(a, m)) m = a, worst = k;
+    if (dx != nullptr && larger(std::abs(dx[k]), mi)) mi = std::abs(dx[k]);
+  }
+  return {sq, m, static_cast<double>(worst), mi};
+}
+
+}  // namespace
+
+NewtonNorms StrongCoupling::Norms(const Eigen::VectorXd& r, const Eigen::VectorXd* dx) {
+  // ‖r‖₂² = Σ_i ‖r_i‖₂² + ‖r_h‖₂² in DOF order (lines, then the hull), each term summed sequentially
+  // (SegmentNorms); the maxima and the first DOF attaining the largest |r| likewise in DOF order,
+  // so it is the single-process DOF the max-norm is found at.
+  // O(DOFs) of trivial work: a plain loop (a parallel phase would cost more than it saves).
+  for (int i : local_)
+    norms_[i] = SegmentNorms(r.data() + offset_[i], dx != nullptr ? dx->data() + offset_[i] : nullptr,
+                             lines_[i]->num_dofs());
+  if (reduction_ != nullptr)
+    Exchange(
+        4, [&](int i, double* x) { std::copy(norms_[i].begin(), norms_[i].end(), x); },
+        [&](int i, const double* x) { std::copy(x, x + 4, norms_[i].begin()); });
+  const std::array<double, 4> hull =
+      SegmentNorms(r.data() + hull_offset_, dx != nullptr ? dx->data() + hull_offset_ : nullptr, 6);
+  auto larger = [](double a, double m) { return a > m || (std::isnan(a) && !std::isnan(m)); };
+  double sq = 0.0, m = -1.0, mi = 0.0;
+  int worst = 0;
+  for (int i = 0; i <= num_lines(); ++i) {
+    const std::array<double, 4>& s = i < num_lines() ? norms_[i] : hull;
+    const int base = i < num_lines() ? system_offset_[i] : system_hull_offset();
+    sq += s[0];
+    if (larger(s[1], m)) m = s[1], worst = base + static_cast<int>(s[2]);
+    if (larger(s[3], mi)) mi = s[3];
+  }
+  NewtonNorms n;
+  n.residual_l2 = std::sqrt(sq);
+  n.residual_max = std::max(m, 0.0);
+  n.worst_dof = worst;
+  n.increment_max = dx != nullptr ? mi : 0.0;
+  return n;
+}
+
+bool StrongCoupling::AllFinite(const Eigen::VectorXd& x) {
+  // norms_[i][0] as the scratch flag of line i (Norms overwrites it before any use).
+  for (int i : local_) norms_[i][0] = x.segment(offset_[i], lines_[i]->num_dofs()).allFinite() ? 1.0 : 0.0;
+  if (reduction_ != nullptr)
+    Exchange(
+        1, [&](int i, double* s) { s[0] = norms_[i][0]; }, [&](int i, const double* s) { norms_[i][0] = s[0]; });
+  bool finite = x.segment<6>(hull_offset_).allFinite();
+  for (const auto& f : norms_) finite = finite && f[0] != 0.0;
+  return finite;
 }
 
 // Global matrix, upper triangle by columns. Line i's unknowns occupy [o_i, o_i + 3 n_i) (block b =

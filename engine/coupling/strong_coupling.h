@@ -47,6 +47,15 @@
 //              hull  (K_hh + Σ T_iᵀ (k I − k² P_i) T_i) δq = b_h + Σ k T_iᵀ P_i y_i,
 //              top   δx_t = P_i (y_i + k T_i δq), then the line's back substitution.
 //            (k I − k² P_i = k P_i S_i: the two springs S_i and k in series.)
+//
+// Lines over processes (condensed solver, engine/coupling/stc_reduction.h): with an StcReduction this
+// object holds only some lines of the system (lines[i] null for the others) and the hull; the sums
+// over lines above, ReferenceForce and Newton's norms take every line's term from GatherLines and are
+// formed in line order, as without one, so every part follows the single-process run bit for bit.
+// Per Newton iteration that is one gather in Evaluate (top reactions, reference forces, status, and
+// with a tangent the blocks T_iᵀ S_i T_i), one in Solve (T_iᵀ g_i) and one in Norms (‖r_i‖₂², max |r_i|,
+// max |Δx_i|); the DOF vectors are this part's lines then the hull, and Norms reports the worst DOF
+// in the single-process numbering (system_offset).
 #include <array>
 #include <chrono>
 #include <limits>
@@ -56,6 +65,7 @@
 #include "engine/core/parallel_runner.h"
 #include "engine/coupling/hull_kinematics.h"
 #include "engine/coupling/hull_model.h"
+#include "engine/coupling/stc_reduction.h"
 #include "engine/integrators/newmark_family.h"
 #include "engine/line/line_solver.h"
 #include "engine/solvers/cholmod_solver.h"
@@ -105,14 +115,20 @@ struct StcTimings {
   double solve = 0.0;          // forward/back substitution (parallel) or global solve
   long evaluations = 0, tangents = 0, solves = 0;
   long hull_jacobians = 0;  // central-difference hull Jacobians computed (12 hull evaluations each)
+  double exchange = 0.0;    // in StcReduction::GatherLines (lines over processes; waiting included)
+  long exchanges = 0;
 };
 
 class StrongCoupling final : public NewmarkSystem {
  public:
   // lines[i] must have EnableTopCoupling() called with a mode matching options (done here).
   // fairleads_body[i]: line i's top in body coordinates (from the CG). All pointers outlive this.
+  // reduction: null (every line here), or this part's lines of a system split over processes (see
+  // above): lines[i] non-null exactly for i in reduction->local_lines(), fairleads_body for every
+  // line; condensed solver only. Then collective (the lines' DOF counts are gathered).
   StrongCoupling(std::vector<LineSolver*> lines, std::vector<Vec3> fairleads_body, HullModel* hull,
-                 LoadSchedule schedule, StcOptions options, ParallelRunner* runner);
+                 LoadSchedule schedule, StcOptions options, ParallelRunner* runner,
+                 StcReduction* reduction = nullptr);
 
   // Initial DOF vectors from the lines' current positions/velocities and the hull state.
   Eigen::VectorXd InitialDisplacements(const RigidBodyState& hull) const;
@@ -120,8 +136,19 @@ class StrongCoupling final : public NewmarkSystem {
   // The hull's rigid-body state from DOF vectors.
   RigidBodyState HullState(const Eigen::VectorXd& d, const Eigen::VectorXd& v) const;
 
-  int num_lines() const { return static_cast<int>(lines_.size()); }
+  int num_lines() const { return static_cast<int>(lines_.size()); }  // of the system
   int hull_offset() const { return hull_offset_; }
+  // The lines held here (all without a reduction), increasing.
+  const std::vector<int>& local_lines() const { return local_; }
+  // The single-process DOF numbering (lines in order, then the hull): line i's first DOF, the hull's.
+  // Equal to the DOF offsets here without a reduction.
+  int system_offset(int i) const { return system_offset_[i]; }
+  int system_hull_offset() const { return system_offset_.back(); }
+  // The line of a system DOF (-1: a hull DOF) and, through line_dof, the DOF within it.
+  int LineOfSystemDof(int dof, int* line_dof) const;
+  // The first line (system index) whose evaluation failed (a singular tangent) in the last Evaluate,
+  // or -1. The same on every part.
+  int failed_line() const { return failed_line_; }
   const StcTimings& timings() const { return timings_; }
   const StcOptions& options() const { return options_; }
   // Loads on the hull at the last evaluation (hull models only, without the lines).
@@ -148,6 +175,8 @@ class StrongCoupling final : public NewmarkSystem {
   void Solve(double* rhs) override;
   double ReferenceForce() const override;
   void AcceptStep() override;
+  NewtonNorms Norms(const Eigen::VectorXd& r, const Eigen::VectorXd* dx) override;
+  bool AllFinite(const Eigen::VectorXd& x) override;
 
  private:
   // Hull residual parts at the generalized state h (line reactions frozen in top_in_/top_g_).
@@ -158,6 +187,10 @@ class StrongCoupling final : public NewmarkSystem {
   void BuildGlobalPattern();
   void FillGlobal();
   LoadContext ContextAt(double t) const;
+  // With a reduction: pack(i, slot) writes held line i's `width` values, unpack(i, slot) reads line
+  // i's for every line in line order (StcReduction::GatherLines in between).
+  template <class Pack, class Unpack>
+  void Exchange(int width, Pack&& pack, Unpack&& unpack);
 
   std::vector<LineSolver*> lines_;
   std::vector<Vec3> fairleads_;
@@ -165,8 +198,11 @@ class StrongCoupling final : public NewmarkSystem {
   LoadSchedule schedule_;
   StcOptions options_;
   ParallelRunner* runner_;
+  StcReduction* reduction_;
+  std::vector<int> local_;           // the lines held here
+  std::vector<int> system_offset_;   // per line, then the hull: single-process DOF offsets
 
-  std::vector<int> offset_;  // DOF offset of each line
+  std::vector<int> offset_;  // DOF offset of each line (held here)
   int hull_offset_ = 0, num_dofs_ = 0;
   double t_ = 0.0;
   double hull_reference_force_ = 1.0;
@@ -184,6 +220,10 @@ class StrongCoupling final : public NewmarkSystem {
   double reduced_rcond_ = 0.0;
   std::vector<Eigen::VectorXd> ext_;                     // per line extended work vector
   std::vector<char> line_ok_;
+  int failed_line_ = -1;
+  std::vector<double> ref_;                              // per line ReferenceForce at the last Evaluate
+  std::vector<std::array<double, 4>> norms_;             // per line Σ r², max |r|, its DOF, max |Δx|
+  std::vector<double> send_, recv_;                      // GatherLines buffers (with a reduction)
   Mat6 K_hh_ = Mat6::Zero(), K_red_ = Mat6::Zero();
   Mat6 J_force_ = Mat6::Zero();  // the hull load Jacobian of the last refresh (see StcOptions)
   double J_time_ = std::numeric_limits<double>::quiet_NaN(), J_wx_ = 0.0, J_wv_ = 0.0;  // its key

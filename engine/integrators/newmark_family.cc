@@ -62,6 +62,16 @@ NewmarkParams NewmarkParams::FromSpec(const IntegratorSpec& s) {
   return {};
 }
 
+NewtonNorms NewmarkSystem::Norms(const Eigen::VectorXd& r, const Eigen::VectorXd* dx) {
+  NewtonNorms n;
+  n.residual_l2 = r.norm();
+  Eigen::Index worst = 0;
+  n.residual_max = r.size() ? r.cwiseAbs().maxCoeff(&worst) : 0.0;
+  n.worst_dof = static_cast<int>(worst);
+  if (dx != nullptr) n.increment_max = dx->size() ? dx->cwiseAbs().maxCoeff() : 0.0;
+  return n;
+}
+
 const char* ToString(StepResult::Status s) {
   switch (s) {
     case StepResult::Status::kConverged: return "converged";
@@ -98,7 +108,7 @@ bool NewmarkIntegrator::Initialize(NewmarkSystem* system, const NewmarkParams& p
   a_ = -force_;
   sys_->Solve(a_.data());
   sys_->AcceptStep();
-  return a_.allFinite();
+  return sys_->AllFinite(a_);
 }
 
 StepResult NewmarkIntegrator::Step(double dt) {
@@ -140,6 +150,10 @@ StepResult NewmarkIntegrator::Step(double dt) {
       break;
     }
     r_ = inertia_ + (1.0 - af) * force_ + af * gn_;
+    // The norms of this residual and of the increment that led to it, in one call (one reduction
+    // for a system split over processes).
+    NewtonNorms norms = sys_->Norms(r_, it > 0 ? &step_ : nullptr);
+    if (it > 0) inc = norms.increment_max;
     // Backtracking line search on the Newton increment (simple decrease of ||r||_2; Dennis &
     // Schnabel, Numerical Methods for Unconstrained Optimization, §6.3): when the full step raised
     // the residual, d, v and a move back along the same increment, halving it, until ||r||_2 falls
@@ -150,7 +164,7 @@ StepResult NewmarkIntegrator::Step(double dt) {
     // trigger it, so smooth problems give the same bits as before.
     if (it > 0) {
       double lambda = 1.0;
-      for (int bt = 0; bt < kMaxBacktracks && !(r_.norm() < last_norm2); ++bt) {
+      for (int bt = 0; bt < kMaxBacktracks && !(norms.residual_l2 < last_norm2); ++bt) {
         lambda *= 0.5;  // from λ to λ/2: move back by (λ/2) × step
         d_ -= lambda * step_;
         a_ -= (lambda * da_dd) * step_;
@@ -162,6 +176,7 @@ StepResult NewmarkIntegrator::Step(double dt) {
           break;
         }
         r_ = inertia_ + (1.0 - af) * force_ + af * gn_;
+        norms = sys_->Norms(r_, nullptr);
       }
       if (failed) {
         res.status = StepResult::Status::kSingular;
@@ -169,15 +184,14 @@ StepResult NewmarkIntegrator::Step(double dt) {
         break;
       }
     }
-    const double norm2 = r_.norm();
+    const double norm2 = norms.residual_l2;
     const bool contracting =
         it > 0 && newton_.reuse_contraction > 0.0 && norm2 <= newton_.reuse_contraction * last_norm2;
     last_norm2 = norm2;
-    Eigen::Index worst = 0;
-    const double rmax = r_.size() ? r_.cwiseAbs().maxCoeff(&worst) : 0.0;
+    const double rmax = norms.residual_max;
     const double fref = sys_->ReferenceForce();
     res.residual_norm = rmax / fref;
-    res.worst_dof = static_cast<int>(worst);
+    res.worst_dof = norms.worst_dof;
     res.iterations = it;
     res.increment_norm = inc;
     history_.push_back(res.residual_norm);
@@ -205,8 +219,7 @@ StepResult NewmarkIntegrator::Step(double dt) {
     }
     r_ = -r_;
     sys_->Solve(r_.data());
-    inc = r_.size() ? r_.cwiseAbs().maxCoeff() : 0.0;
-    step_ = r_;
+    step_ = r_;  // its max-norm comes with the next residual's norms
     d_ += r_;
     a_ += da_dd * r_;
     v_ += dv_dd * r_;

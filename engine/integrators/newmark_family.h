@@ -39,6 +39,14 @@ struct NewmarkParams {
   static NewmarkParams FromSpec(const IntegratorSpec& spec);
 };
 
+// Newton's norms of one iteration (see NewmarkIntegrator::Step): of the residual r its 2-norm (line
+// search, tangent reuse), its max-norm and the DOF of its largest entry (convergence test, reports);
+// of the increment Δx that led to r its max-norm (convergence test; 0 when there was none).
+struct NewtonNorms {
+  double residual_l2 = 0.0, residual_max = 0.0, increment_max = 0.0;
+  int worst_dof = 0;
+};
+
 // What the driver needs from a system with n unknown DOFs d (and prescribed boundary motion it
 // handles itself). All arrays have length num_dofs().
 class NewmarkSystem {
@@ -58,6 +66,12 @@ class NewmarkSystem {
   virtual double ReferenceForce() const = 0;
   // Called after a step converged (the last Evaluate was at the converged state).
   virtual void AcceptStep() {}
+  // Newton's norms of r and (when not null) dx. Default: over the arrays (Eigen's norm() and
+  // maxCoeff(), first index on ties). A system split over processes reduces them over all of its
+  // parts, so that every part takes the same decisions (StrongCoupling with an StcReduction).
+  virtual NewtonNorms Norms(const Eigen::VectorXd& r, const Eigen::VectorXd* dx);
+  // Whether every entry of x is finite (on every part of a split system).
+  virtual bool AllFinite(const Eigen::VectorXd& x) { return x.allFinite(); }
 };
 
 struct NewtonSettings {

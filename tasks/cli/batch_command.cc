@@ -13,8 +13,10 @@
 #include "tasks/ensemble/batch_file.h"
 #include "tasks/ensemble/dispatch.h"
 #include "tasks/ensemble/ensemble_report.h"
+#include "tasks/ensemble/run_set_args.h"
 #include "tasks/mpi/mpi_dispatch.h"
 #include "tasks/report/channel_info.h"
+#include "tasks/report/cli_helpers.h"
 
 namespace fps::tasks {
 
@@ -31,16 +33,6 @@ constexpr const char* kUsage =
 int Usage(const std::string& why) {
   std::fprintf(stderr, "fpsflow batch: %s\n%s", why.c_str(), kUsage);
   return kExitInvalidInput;
-}
-
-void WriteAtomically(const fs::path& p, const std::string& text) {
-  const fs::path part = p.string() + ".part";
-  {
-    std::ofstream f(part, std::ios::binary);
-    f << text;
-    if (!f) throw std::runtime_error("cannot write " + part.string());
-  }
-  fs::rename(part, p);
 }
 
 struct CaseJobs {
@@ -68,47 +60,17 @@ namespace {
 
 int BatchMainImpl(const std::vector<std::string>& argv, const std::string& self_exe) {
   const bool writer = IsWriterRank();
-  std::string file, out;
-  int threads = 0;
-  double level = 0.95;
-  bool quiet = false, figures = true;
-  for (std::size_t i = 0; i < argv.size(); ++i) {
-    const std::string& s = argv[i];
-    if (s == "--help" || s == "-h") {
-      if (writer) std::fputs(kUsage, stdout);
-      return kExitOk;
-    } else if (s == "--quiet") {
-      quiet = true;
-    } else if (s == "--no-figures") {
-      figures = false;
-    } else if (s == "--out" || s == "--threads" || s == "--level") {
-      if (i + 1 >= argv.size()) return writer ? Usage(s + " needs a value") : kExitInvalidInput;
-      const std::string v = argv[++i];
-      if (s == "--out") {
-        out = v;
-        continue;
-      }
-      char* end = nullptr;
-      const double d = std::strtod(v.c_str(), &end);
-      const bool number = !v.empty() && end == v.c_str() + v.size() && std::isfinite(d);
-      if (s == "--threads") {
-        if (!number || d < 1 || d != std::floor(d))
-          return writer ? Usage("--threads: expected an integer >= 1, got '" + v + "'") : kExitInvalidInput;
-        threads = static_cast<int>(d);
-      } else {
-        if (!number || !(d > 0 && d < 1))
-          return writer ? Usage("--level: expected a number in (0, 1), got '" + v + "'") : kExitInvalidInput;
-        level = d;
-      }
-    } else if (!s.empty() && s[0] == '-') {
-      return writer ? Usage("unknown option '" + s + "'") : kExitInvalidInput;
-    } else if (file.empty()) {
-      file = s;
-    } else {
-      return writer ? Usage("takes exactly one BATCHFILE") : kExitInvalidInput;
-    }
+  RunSetArgs args;
+  const std::string problem = ParseRunSetArgs(argv, {}, {"BATCHFILE", "batch file"}, &args);
+  if (!problem.empty()) return writer ? Usage(problem) : kExitInvalidInput;
+  if (args.help) {
+    if (writer) std::fputs(kUsage, stdout);
+    return kExitOk;
   }
-  if (file.empty()) return writer ? Usage("no batch file given") : kExitInvalidInput;
+  const std::string file = args.positional[0];
+  std::string out = args.out;
+  const double level = args.level;
+  const bool figures = args.figures;
 
   Batch batch;
   std::vector<Job> jobs;
@@ -151,11 +113,7 @@ int BatchMainImpl(const std::vector<std::string>& argv, const std::string& self_
     std::fprintf(stderr, "fpsflow batch: %zu case(s), %zu run(s) in %s, %d rank(s)\n", batch.cases.size(), jobs.size(),
                  out.c_str(), DispatchRanks());
   }
-  DispatchOptions o;
-  o.self_exe = self_exe;
-  o.threads = threads;
-  o.verbose = !quiet;
-  const std::vector<JobOutcome> outcomes = DispatchJobs(jobs, o);
+  const std::vector<JobOutcome> outcomes = DispatchJobs(jobs, args.Dispatch(self_exe));
   if (!writer) return kExitOk;
 
   engine::JsonWriter j;
@@ -191,8 +149,8 @@ int BatchMainImpl(const std::vector<std::string>& argv, const std::string& self_
     failed += r.failed();
     const fs::path dir = fs::path(out) / c.name;
     if (c.seeds > 0) {
-      WriteAtomically(dir / "scenario.expanded.yaml", engine::ExpandedScenarioYaml(c.scenario));
-      WriteAtomically(dir / "ensemble.json", EnsembleJson(r));
+      WriteFileAtomically(dir / "scenario.expanded.yaml", engine::ExpandedScenarioYaml(c.scenario));
+      WriteFileAtomically(dir / "ensemble.json", EnsembleJson(r));
       if (figures) WriteEnsembleFigures(dir.string(), r);
     }
     // Key results: the hull's surge, heave and pitch maxima and the most loaded line.
@@ -241,7 +199,7 @@ int BatchMainImpl(const std::vector<std::string>& argv, const std::string& self_
   }
   j.EndArray();
   j.EndObject();
-  WriteAtomically(fs::path(out) / "index.json", j.str() + "\n");
+  WriteFileAtomically(fs::path(out) / "index.json", j.str() + "\n");
   // Wall times and ranks: useful, but not results, so not in index.json.
   engine::JsonWriter log;
   log.BeginObject().Field("ranks", DispatchRanks()).Key("jobs").BeginArray();
@@ -251,8 +209,8 @@ int BatchMainImpl(const std::vector<std::string>& argv, const std::string& self_
     log.EndObject();
   }
   log.EndArray().EndObject();
-  WriteAtomically(fs::path(out) / "dispatch.json", log.str() + "\n");
-  WriteAtomically(fs::path(out) / "index.md", md.str());
+  WriteFileAtomically(fs::path(out) / "dispatch.json", log.str() + "\n");
+  WriteFileAtomically(fs::path(out) / "index.md", md.str());
   std::fputs(md.str().c_str(), stdout);
   std::printf("\nOutputs: %s/{index.json, index.md, dispatch.json, <case>/}; %ld run(s) failed\n", out.c_str(), failed);
   return failed > 0 ? kExitNumericalFailure : kExitOk;

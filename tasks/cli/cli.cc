@@ -26,6 +26,7 @@
 #include "tasks/cli/waves_command.h"
 #include "tasks/graph/line_step_graph.h"
 #include "tasks/mpi/distributed_run.h"
+#include "tasks/report/cli_helpers.h"
 
 namespace fps::tasks {
 namespace {
@@ -48,7 +49,8 @@ Usage:
   fpsflow ensemble SCENARIO --seeds N [--first-seed S] [--level L] [--out DIR] [--threads N] [--duration S]
                            [--no-figures] [--quiet]
   fpsflow batch BATCHFILE [--out DIR] [--threads N] [--level L] [--no-figures] [--quiet]
-  [mpirun -np K] fpsflow run-distributed SCENARIO [--out DIR] [--duration S] [--threads N] [--quiet]
+  [mpirun -np K] fpsflow run-distributed SCENARIO [--coupling wkc|stc-condensed] [--out DIR] [--duration S]
+                                               [--threads N] [--quiet]
   fpsflow --help | --version
 
 Commands:
@@ -93,9 +95,10 @@ Commands:
   batch      the load cases of a batch file (scenarios and variations: heading, Hs, Tp, current
              speed, line subset; each once or with seeds) as one job: DIR/<case>/ per case and
              DIR/index.json, index.md. Under mpirun the runs of all cases share the ranks.
-  run-distributed  one weak-coupling run with its lines spread over the MPI ranks (hull replicated,
-             one Allreduce of the fairlead loads per hull step); the same time series as
-             `run --coupling wkc`.
+  run-distributed  one coupled run with its lines spread over the MPI ranks (hull replicated): WkC
+             (one Allreduce of the fairlead loads per hull step) or, with --coupling stc-condensed,
+             condensed StC (the lines' 6x6 contributions and Newton's norms gathered every Newton
+             iteration); the same time series as `run --coupling C`, bit for bit. docs/ensembles.md
 
 Options:
   --out DIR       output directory for `run`
@@ -153,12 +156,6 @@ CoupledRunOptions CoupledOptions(const Args& a, const ResolvedWindow& window) {
 int Usage(const std::string& msg) {
   std::fprintf(stderr, "fpsflow: %s\nRun 'fpsflow --help' for usage.\n", msg.c_str());
   return kExitInvalidInput;
-}
-
-bool ParseNumber(const std::string& s, double* v) {
-  char* end = nullptr;
-  *v = std::strtod(s.c_str(), &end);
-  return !s.empty() && end == s.c_str() + s.size() && std::isfinite(*v);
 }
 
 // Problems with command-line overrides are reported like problems in the file. Returns the statistics

@@ -10,7 +10,9 @@
 #include "engine/io/scenario_loader.h"
 #include "tasks/ensemble/dispatch.h"
 #include "tasks/ensemble/ensemble_report.h"
+#include "tasks/ensemble/run_set_args.h"
 #include "tasks/mpi/mpi_dispatch.h"
+#include "tasks/report/cli_helpers.h"
 
 namespace fps::tasks {
 
@@ -32,22 +34,6 @@ int Usage(const std::string& why) {
   return kExitInvalidInput;
 }
 
-bool ParseNumber(const std::string& s, double* v) {
-  char* end = nullptr;
-  *v = std::strtod(s.c_str(), &end);
-  return !s.empty() && end == s.c_str() + s.size() && std::isfinite(*v);
-}
-
-void WriteAtomically(const fs::path& p, const std::string& text) {
-  const fs::path part = p.string() + ".part";
-  {
-    std::ofstream f(part, std::ios::binary);
-    f << text;
-    if (!f) throw std::runtime_error("cannot write " + part.string());
-  }
-  fs::rename(part, p);
-}
-
 }  // namespace
 
 namespace {
@@ -62,57 +48,23 @@ namespace {
 
 int EnsembleMainImpl(const std::vector<std::string>& argv, const std::string& self_exe) {
   const bool writer = IsWriterRank();
-  std::string scenario, out;
-  long seeds = 0, first = 0;
-  double level = 0.95, duration = 0.0;
-  int threads = 0;
-  bool quiet = false, figures = true;
-  for (std::size_t i = 0; i < argv.size(); ++i) {
-    const std::string& s = argv[i];
-    if (s == "--help" || s == "-h") {
-      if (writer) std::fputs(kUsage, stdout);
-      return kExitOk;
-    } else if (s == "--quiet") {
-      quiet = true;
-    } else if (s == "--no-figures") {
-      figures = false;
-    } else if (s == "--seeds" || s == "--first-seed" || s == "--level" || s == "--out" || s == "--threads" ||
-               s == "--duration") {
-      if (i + 1 >= argv.size()) return writer ? Usage(s + " needs a value") : kExitInvalidInput;
-      const std::string v = argv[++i];
-      double d = 0.0;
-      if (s == "--out") {
-        out = v;
-        continue;
-      }
-      if (!ParseNumber(v, &d)) return writer ? Usage(s + ": expected a number, got '" + v + "'") : kExitInvalidInput;
-      const bool integer = d == std::floor(d);
-      if (s == "--seeds") {
-        if (!integer || d < 1) return writer ? Usage("--seeds: expected an integer >= 1, got '" + v + "'") : 2;
-        seeds = static_cast<long>(d);
-      } else if (s == "--first-seed") {
-        if (!integer || d < 0) return writer ? Usage("--first-seed: expected an integer >= 0, got '" + v + "'") : 2;
-        first = static_cast<long>(d);
-      } else if (s == "--level") {
-        if (!(d > 0.0 && d < 1.0)) return writer ? Usage("--level: expected a number in (0, 1), got '" + v + "'") : 2;
-        level = d;
-      } else if (s == "--threads") {
-        if (!integer || d < 1) return writer ? Usage("--threads: expected an integer >= 1, got '" + v + "'") : 2;
-        threads = static_cast<int>(d);
-      } else {
-        if (!(d > 0.0)) return writer ? Usage("--duration: expected a number > 0, got '" + v + "'") : 2;
-        duration = d;
-      }
-    } else if (!s.empty() && s[0] == '-') {
-      return writer ? Usage("unknown option '" + s + "'") : kExitInvalidInput;
-    } else if (scenario.empty()) {
-      scenario = s;
-    } else {
-      return writer ? Usage("takes exactly one SCENARIO file") : kExitInvalidInput;
-    }
+  using Kind = NumberOption::Kind;
+  RunSetArgs args;
+  const std::string problem =
+      ParseRunSetArgs(argv, {{"--seeds", Kind::kCount}, {"--first-seed", Kind::kIndex}, {"--duration", Kind::kPositive}},
+                      {"SCENARIO file", "scenario"}, &args);
+  if (!problem.empty()) return writer ? Usage(problem) : kExitInvalidInput;
+  if (args.help) {
+    if (writer) std::fputs(kUsage, stdout);
+    return kExitOk;
   }
-  if (scenario.empty()) return writer ? Usage("no scenario given") : kExitInvalidInput;
-  if (seeds < 1) return writer ? Usage("--seeds N is required") : kExitInvalidInput;
+  if (!args.numbers.count("--seeds")) return writer ? Usage("--seeds N is required") : kExitInvalidInput;
+  const std::string scenario = args.positional[0];
+  std::string out = args.out;
+  const long seeds = static_cast<long>(args.numbers["--seeds"]);
+  const long first = args.numbers.count("--first-seed") ? static_cast<long>(args.numbers["--first-seed"]) : 0;
+  const double duration = args.numbers.count("--duration") ? args.numbers["--duration"] : 0.0;
+  const double level = args.level;
 
   std::vector<Job> jobs;
   engine::Scenario sc;
@@ -144,15 +96,11 @@ int EnsembleMainImpl(const std::vector<std::string>& argv, const std::string& se
   }
   if (writer) {
     fs::create_directories(out);
-    WriteAtomically(fs::path(out) / "scenario.expanded.yaml", engine::ExpandedScenarioYaml(sc));
+    WriteFileAtomically(fs::path(out) / "scenario.expanded.yaml", engine::ExpandedScenarioYaml(sc));
     std::fprintf(stderr, "fpsflow ensemble: %ld replicate(s) of %s in %s, %d rank(s)\n", seeds, sc.name.c_str(),
                  out.c_str(), DispatchRanks());
   }
-  DispatchOptions o;
-  o.self_exe = self_exe;
-  o.threads = threads;
-  o.verbose = !quiet;
-  const std::vector<JobOutcome> outcomes = DispatchJobs(jobs, o);
+  const std::vector<JobOutcome> outcomes = DispatchJobs(jobs, args.Dispatch(self_exe));
   if (!writer) return kExitOk;
 
   std::vector<int> codes;
@@ -176,11 +124,11 @@ int EnsembleMainImpl(const std::vector<std::string>& argv, const std::string& se
   r.base_hash = hash;
   r.first_seed = first;
   r.seeds = seeds;
-  WriteAtomically(fs::path(out) / "ensemble.json", EnsembleJson(r));
+  WriteFileAtomically(fs::path(out) / "ensemble.json", EnsembleJson(r));
   // Wall times and ranks: useful, but not results, so not in ensemble.json.
-  WriteAtomically(fs::path(out) / "dispatch.json", log.str() + "\n");
+  WriteFileAtomically(fs::path(out) / "dispatch.json", log.str() + "\n");
   PrintEnsembleTable(stdout, r);
-  const auto figs = figures ? WriteEnsembleFigures(out, r) : std::vector<std::string>{};
+  const auto figs = args.figures ? WriteEnsembleFigures(out, r) : std::vector<std::string>{};
   std::printf("Replicates: %ld run, %ld already complete (skipped), %ld failed\n", ran, skipped, r.failed());
   std::printf("Outputs: %s/{ensemble.json, dispatch.json, replicate_*/}", out.c_str());
   for (const auto& f : figs) std::printf(" %s.svg", f.c_str());

@@ -1,9 +1,5 @@
 #include "tasks/cli/plot_command.h"
 
-#include <spawn.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <algorithm>
 #include <cctype>
 #include <cerrno>
@@ -26,10 +22,9 @@
 #include "engine/stats/channel_statistics.h"
 #include "engine/stats/difference_stats.h"
 #include "tasks/report/channel_info.h"
+#include "tasks/report/cli_helpers.h"
 #include "tasks/report/svg_plot.h"
 #include "tasks/report/timeseries_reader.h"
-
-extern char** environ;
 
 namespace fps::tasks {
 namespace {
@@ -55,12 +50,6 @@ std::string Num(double v) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%g", v);
   return buf;
-}
-
-bool ParseNumber(const std::string& s, double* v) {
-  char* end = nullptr;
-  *v = std::strtod(s.c_str(), &end);
-  return !s.empty() && end == s.c_str() + s.size() && std::isfinite(*v);
 }
 
 std::vector<std::string> SplitCommas(const std::string& s) {
@@ -384,44 +373,6 @@ Plan MakePlan(const Options& o, bool same_channels) {
   return plan;
 }
 
-std::string FindOnPath(const std::string& program) {
-  const char* path = std::getenv("PATH");
-  if (path == nullptr) return "";
-  std::string p(path);
-  std::size_t start = 0;
-  while (start <= p.size()) {
-    const std::size_t c = std::min(p.find(':', start), p.size());
-    const std::string dir = c > start ? p.substr(start, c - start) : ".";
-    const std::string candidate = dir + "/" + program;
-    if (::access(candidate.c_str(), X_OK) == 0 && fs::is_regular_file(candidate)) return candidate;
-    start = c + 1;
-  }
-  return "";
-}
-
-// rsvg-convert -f png -o out.png in.svg; returns its exit status (or -1 when it could not start).
-int ConvertToPng(const std::string& exe, const std::string& svg, const std::string& png) {
-  std::vector<std::string> argv_s = {exe, "-f", "png", "-o", png, svg};
-  std::vector<char*> argv;
-  for (auto& s : argv_s) argv.push_back(s.data());
-  argv.push_back(nullptr);
-  pid_t pid = 0;
-  if (posix_spawn(&pid, exe.c_str(), nullptr, nullptr, argv.data(), environ) != 0) return -1;
-  int status = 0;
-  if (waitpid(pid, &status, 0) < 0) return -1;
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
-void WriteFileOrThrow(const fs::path& p, const std::string& content) {
-  const fs::path part = p.string() + ".part";
-  {
-    std::ofstream f(part, std::ios::binary);
-    f << content;
-    if (!f) throw std::runtime_error("cannot write " + part.string() + ": " + std::strerror(errno));
-  }
-  fs::rename(part, p);
-}
-
 // Renders every figure of the plan into out_dir (created here); returns 0, or 1 when a PNG
 // conversion failed (the SVGs are written either way).
 int WriteFigures(const Plan& plan, const std::string& out_dir, const char* command) {
@@ -437,7 +388,7 @@ int WriteFigures(const Plan& plan, const std::string& out_dir, const char* comma
     svgs.emplace_back(f.name, RenderSvg(spec, series));
   }
   fs::create_directories(out_dir);
-  for (const auto& [stem, doc] : svgs) WriteFileOrThrow(fs::path(out_dir) / (stem + ".svg"), doc);
+  for (const auto& [stem, doc] : svgs) WriteFileAtomically(fs::path(out_dir) / (stem + ".svg"), doc);
   const std::string exe = FindOnPath("rsvg-convert");
   int rc = 0;
   if (exe.empty()) {
@@ -449,7 +400,7 @@ int WriteFigures(const Plan& plan, const std::string& out_dir, const char* comma
     for (const auto& [stem, doc] : svgs) {
       const std::string svg = (fs::path(out_dir) / (stem + ".svg")).string();
       const std::string png = (fs::path(out_dir) / (stem + ".png")).string();
-      const int status = ConvertToPng(exe, svg, png);
+      const int status = SvgToPng(exe, svg, png);
       if (status != 0) {
         std::fprintf(stderr, "fpsflow %s: %s failed on %s (status %d)\n", command, exe.c_str(), svg.c_str(), status);
         rc = 1;
@@ -618,7 +569,7 @@ int CompareMain(const std::vector<std::string>& args) {
     j.EndObject();
 
     const int rc = WriteFigures(plan, o.out, "compare");
-    WriteFileOrThrow(fs::path(o.out) / "compare.json", j.str() + "\n");
+    WriteFileAtomically(fs::path(o.out) / "compare.json", j.str() + "\n");
 
     std::printf("Difference %s − %s from t = %g to %g s (%ld samples%s; every channel in %s):\n", ra.label.c_str(),
                 rb.label.c_str(), cmp.from, cmp.to, cmp.samples, cmp.interpolated ? ", B interpolated" : "",

@@ -1,9 +1,5 @@
 // The figures of an ensemble (declared in ensemble_report.h): replicate maxima on Gumbel probability
 // paper, and the ensemble means with their confidence intervals per channel.
-#include <spawn.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -14,9 +10,8 @@
 
 #include "tasks/ensemble/ensemble_report.h"
 #include "tasks/report/channel_info.h"
+#include "tasks/report/cli_helpers.h"
 #include "tasks/report/svg_plot.h"
-
-extern char** environ;
 
 namespace fps::tasks {
 
@@ -186,29 +181,6 @@ std::string IntervalsFigure(const EnsembleResult& r, const std::vector<std::size
   Legend(o, 3, SeriesColour(3), "most probable max / min (Gumbel)");
   o << "</svg>\n";
   return o.str();
-}
-
-std::string FindOnPath(const std::string& exe) {
-  const char* path = std::getenv("PATH");
-  if (!path) return "";
-  std::stringstream ss(path);
-  for (std::string d; std::getline(ss, d, ':');) {
-    const fs::path p = fs::path(d.empty() ? "." : d) / exe;
-    if (access(p.c_str(), X_OK) == 0) return p.string();
-  }
-  return "";
-}
-
-int SvgToPng(const std::string& exe, const std::string& svg, const std::string& png) {
-  std::vector<std::string> a = {exe, "-f", "png", "-o", png, svg};
-  std::vector<char*> argv;
-  for (auto& s : a) argv.push_back(s.data());
-  argv.push_back(nullptr);
-  pid_t pid = 0;
-  if (posix_spawn(&pid, exe.c_str(), nullptr, nullptr, argv.data(), environ) != 0) return -1;
-  int status = 0;
-  if (waitpid(pid, &status, 0) < 0) return -1;
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
 }  // namespace

@@ -1,10 +1,12 @@
 #pragma once
-// `mpirun -np K fpsflow run-distributed SCENARIO [--out DIR] [--duration D] [--threads T] [--quiet]`:
-// one coupled run (weak coupling) with its lines spread over K ranks and the hull replicated
-// (tasks/mpi/distributed_wkc.h): one Allreduce of the per-line fairlead loads per hull step. Rank 0
-// writes the run directory exactly as `fpsflow run --coupling wkc` does (timeseries.csv identical
-// byte for byte; summary.json adds the ranks and lines per rank). Without mpirun (or without MPI) it
-// is a single-process weak-coupling run.
+// `mpirun -np K fpsflow run-distributed SCENARIO [--coupling wkc|stc-condensed] [--out DIR]
+// [--duration D] [--threads T] [--quiet]`: one coupled run with its lines spread over K ranks and
+// the hull replicated — weak coupling (tasks/mpi/distributed_wkc.h: one Allreduce of the per-line
+// fairlead loads per hull step) or condensed strong coupling (tasks/mpi/distributed_stc.h: the
+// lines' condensed contributions and Newton's norms gathered in every Newton iteration). Rank 0
+// writes the run directory exactly as `fpsflow run --coupling C` does (timeseries.csv identical byte
+// for byte; summary.json adds the ranks, the exchange times and the rank of every line). Without
+// mpirun (or without MPI) it is a single-process run of the same kind.
 #include <string>
 #include <vector>
 

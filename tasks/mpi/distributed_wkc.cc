@@ -27,6 +27,44 @@ std::vector<int> PartitionLines(const std::vector<int>& elements, int parts) {
   return owner;
 }
 
+engine::LoadSchedule LoadScheduleOf(const engine::Scenario& sc) {
+  engine::LoadSchedule s;
+  s.ramp_s = sc.analysis.ramp_s;
+  s.ramp_current = sc.analysis.start == engine::StartMode::kCatenary;
+  return s;
+}
+
+void SampleSystemChannels(const RigidBodyState& s, const double* slots, int stride, int force_at, int position_at,
+                          int num_lines, int newton_iterations, double* out) {
+  for (int k = 0; k < 3; ++k) {
+    out[k] = s.position(k);
+    out[3 + k] = s.euler(k) / kDegToRad;
+    out[6 + k] = s.velocity(k);
+    out[9 + k] = s.omega(k) / kDegToRad;
+  }
+  auto force = [&](int i) {
+    const double* f = slots + static_cast<std::size_t>(i) * stride + force_at;
+    return Vec3(f[0], f[1], f[2]);
+  };
+  Vec3 F = Vec3::Zero();
+  for (int i = 0; i < num_lines; ++i) F += force(i);
+  for (int k = 0; k < 3; ++k) out[12 + k] = F(k);
+  out += 15;
+  for (int i = 0; i < num_lines; ++i) {
+    const double* x = slots + static_cast<std::size_t>(i) * stride + position_at;
+    const Vec3 f = force(i);
+    out[0] = x[0];
+    out[1] = x[1];
+    out[2] = x[2];
+    out[3] = f.norm();
+    out[4] = f.x();
+    out[5] = f.y();
+    out[6] = f.z();
+    out += 7;
+  }
+  out[0] = newton_iterations;
+}
+
 // RK4 stage loads: the hull models at the stage state plus the held line loads (as WeakCoupling).
 class DistributedWeakCoupling::StageLoads final : public engine::RigidBodyLoads {
  public:
@@ -49,9 +87,7 @@ DistributedWeakCoupling::DistributedWeakCoupling(engine::FloatingSystem* sys, st
                                                                                  << " lines");
   FPS_DEMAND(sys_->coupling() == engine::CouplingKind::kWkc && !sys_->prescribed(),
              "the distributed system runs weak coupling of a free hull");
-  // As FloatingSystem: ramp of waves (and of the current when not starting from statics).
-  schedule_.ramp_s = sc.analysis.ramp_s;
-  schedule_.ramp_current = sc.analysis.start == engine::StartMode::kCatenary;
+  schedule_ = LoadScheduleOf(sc);
   std::vector<double> dts;
   std::vector<std::string> names;
   for (const auto& l : sc.lines) {
@@ -171,34 +207,7 @@ engine::WkcStepReport DistributedWeakCoupling::Finish() {
 }
 
 void DistributedWeakCoupling::SampleChannels(double* out) const {
-  // FloatingSystem::SampleChannels, with the line values from the exchanged slots.
-  const RigidBodyState& s = state_;
-  for (int k = 0; k < 3; ++k) {
-    out[k] = s.position(k);
-    out[3 + k] = s.euler(k) / kDegToRad;
-    out[6 + k] = s.velocity(k);
-    out[9 + k] = s.omega(k) / kDegToRad;
-  }
-  Vec3 F = Vec3::Zero();
-  for (int i = 0; i < num_lines(); ++i) {
-    const double* sl = buffer_.data() + static_cast<std::size_t>(i) * kSlot;
-    F += Vec3(sl[0], sl[1], sl[2]);
-  }
-  for (int k = 0; k < 3; ++k) out[12 + k] = F(k);
-  out += 15;
-  for (int i = 0; i < num_lines(); ++i) {
-    const double* sl = buffer_.data() + static_cast<std::size_t>(i) * kSlot;
-    const Vec3 f(sl[0], sl[1], sl[2]);
-    out[0] = sl[3];
-    out[1] = sl[4];
-    out[2] = sl[5];
-    out[3] = f.norm();
-    out[4] = f.x();
-    out[5] = f.y();
-    out[6] = f.z();
-    out += 7;
-  }
-  out[0] = last_iterations_;
+  SampleSystemChannels(state_, buffer_.data(), kSlot, 0, 3, num_lines(), last_iterations_, out);
 }
 
 }  // namespace fps::tasks

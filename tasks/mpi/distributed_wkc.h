@@ -18,9 +18,8 @@
 //
 // Each rank advances its lines through a ParallelRunner (its TBB threads). Line ownership: LPT on
 // element counts (largest first to the least-loaded rank; ties to the lower rank), deterministic.
-// Limits: weak coupling only (StC's one reduction of the 6×6 condensed blocks per Newton iteration is
-// described in docs/ensembles.md but not built), no prescribed hull motion; statics are replicated
-// (every rank solves them whole).
+// Limits: no prescribed hull motion; statics are replicated (every rank solves them whole). Strong
+// coupling over ranks: tasks/mpi/distributed_stc.h.
 #include <functional>
 #include <vector>
 
@@ -33,6 +32,16 @@ namespace fps::tasks {
 
 // LPT partition: part of each line, given its element count, over `parts` parts.
 std::vector<int> PartitionLines(const std::vector<int>& elements, int parts);
+
+// The load schedule FloatingSystem gives its couplings: the waves ramped over analysis.ramp_s, the
+// current too when the run starts from the catenary rather than from statics.
+engine::LoadSchedule LoadScheduleOf(const engine::Scenario& sc);
+
+// FloatingSystem::SampleChannels (same layout and values) from the hull state and per-line slots of
+// `stride` doubles holding the line's top force at [force_at, force_at + 3) and its top position at
+// [position_at, position_at + 3); the line force on the hull summed in line order.
+void SampleSystemChannels(const engine::RigidBodyState& s, const double* slots, int stride, int force_at,
+                          int position_at, int num_lines, int newton_iterations, double* out);
 
 class DistributedWeakCoupling {
  public:

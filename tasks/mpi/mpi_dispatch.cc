@@ -79,6 +79,14 @@ void AllreduceSum(std::vector<double>* values) {
   MPI_Allreduce(MPI_IN_PLACE, values->data(), static_cast<int>(values->size()), MPI_DOUBLE, MPI_SUM, MPI_COMM_WORLD);
 }
 
+void AllgatherDoubles(const double* send, int count, double* recv, const int* counts, const int* displs) {
+  if (g_size <= 1) {
+    std::copy(send, send + count, recv + displs[0]);
+    return;
+  }
+  MPI_Allgatherv(send, count, MPI_DOUBLE, recv, counts, displs, MPI_DOUBLE, MPI_COMM_WORLD);
+}
+
 namespace {
 
 constexpr int kTagWork = 1;    // rank 0 → worker: int64 job index, −1 = no more work
@@ -278,6 +286,9 @@ MpiScope::~MpiScope() = default;
 
 void AbortOtherRanks(int) {}
 void AllreduceSum(std::vector<double>*) {}
+void AllgatherDoubles(const double* send, int count, double* recv, const int*, const int* displs) {
+  std::copy(send, send + count, recv + displs[0]);
+}
 
 std::vector<JobOutcome> DispatchMpi(const std::vector<Job>& jobs, const DispatchOptions& o) {
   return DispatchSerial(jobs, o);

@@ -72,6 +72,11 @@ int RunOnEveryRank(Body&& body) {
 // process.
 void AllreduceSum(std::vector<double>* values);
 
+// Gathers doubles from every rank onto every rank (MPI_Allgatherv): rank r's `count` values land at
+// recv[displs[r] .. displs[r] + counts[r]) on every rank (counts[r] is rank r's count). With one
+// process: copies send to recv + displs[0].
+void AllgatherDoubles(const double* send, int count, double* recv, const int* counts, const int* displs);
+
 // The dynamic schedule over MPI ranks (see above). Rank 0 returns an outcome per job, the others an
 // empty vector. Requires MpiRanks() > 1.
 std::vector<JobOutcome> DispatchMpi(const std::vector<Job>& jobs, const DispatchOptions& o);
