@@ -369,7 +369,9 @@ TEST(RealiseSpreadSea, EqualEnergyBinsHoldEqualEnergyAtTheirMedians) {
     const double a = 0.5 * r.components[j].height_m;
     EXPECT_NEAR(0.5 * a * a / (m0 / 50), 1.0, kEqualEnergyTol) << j;
     EXPECT_NEAR((F(r.omega_rad_s[j]) - F(w_lo)) / m0, (j + 0.5) / 50, kEqualEnergyTol) << j;
-    if (j > 0) EXPECT_GT(r.omega_rad_s[j], r.omega_rad_s[j - 1]);
+    if (j > 0) {
+      EXPECT_GT(r.omega_rad_s[j], r.omega_rad_s[j - 1]);
+    }
     width += r.bin_width_rad_s[j];
     total += 0.5 * a * a;
   }
