@@ -3,12 +3,19 @@
 // alone, and of a whole dynamic run. Counters report ns per element.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
+#include <string>
+#include <vector>
+
 #include "engine/coupling/line_analysis.h"
+#include "engine/environment/airy_kernels.h"
 #include "engine/io/scenario_loader.h"
+#include "engine/line/truss_element.h"
 
 namespace {
 
 using namespace fps::engine;
+using fps::Vec3;
 
 constexpr const char* kScenario = R"(
 name: bench_taut
@@ -106,6 +113,76 @@ void BM_LineFluidKinematics(benchmark::State& state) {
                                                        benchmark::Counter::kInvert);
 }
 BENCHMARK(BM_LineFluidKinematics);
+
+// The element kernel alone, with its tangent, side by side in one run, over the line's 140 elements
+// at its static shape, v = 0.1 m/s, a = 0.01 m/s^2, the sea at t = 1 s: arg 0 EvaluateTruss one
+// element at a time (what LineSolver::Evaluate called before issue 7's kernel work), arg 1
+// EvaluateTrussBlock, kTrussLanes elements at a time, packing included (the same bits).
+void BM_TrussElement(benchmark::State& state) {
+  const bool block = state.range(0) != 0;
+  Fixture f;
+  LineSolver& s = f.an.solver(0);
+  const std::vector<Vec3>& x = s.positions();
+  const int nn = static_cast<int>(x.size());
+  std::vector<Vec3> uf(nn), af(nn), v(nn, Vec3::Constant(0.1)), a(nn, Vec3::Constant(0.01));
+  f.an.fluid().Kinematics(x, 1.0, FieldScale{}, uf, af);
+  std::vector<TrussKinematics> k;
+  for (int e = 0; e + 1 < nn; ++e)
+    k.push_back({x[e], x[e + 1], v[e], v[e + 1], a[e], a[e + 1], uf[e], uf[e + 1], af[e], af[e + 1]});
+  const std::vector<ElementProps>& props = s.model().elements;
+  const TangentWeights w{1e4, 1.0, 1.0, 100.0};
+  const int ne = static_cast<int>(k.size());
+  TrussResult r;
+  TrussTangent t;
+  TrussBlock b;
+  for (auto _ : state) {
+    if (!block) {
+      for (int e = 0; e < ne; ++e) {
+        EvaluateTruss(props[e], k[e], &r, &w, &t);
+        benchmark::DoNotOptimize(&t);
+        benchmark::DoNotOptimize(&r);
+      }
+      continue;
+    }
+    for (int e0 = 0; e0 < ne; e0 += kTrussLanes) {
+      for (int l = 0; l < kTrussLanes; ++l) {
+        const int e = std::min(e0 + l, ne - 1);
+        const ElementProps& p = props[e];
+        b.L0[l] = p.L0;
+        b.EA[l] = p.EA;
+        b.c_axial[l] = p.c_axial;
+        b.mass[l] = p.mass;
+        b.wet_weight[l] = p.wet_weight;
+        b.drag_n[l] = p.drag_n;
+        b.drag_t[l] = p.drag_t;
+        b.added_n[l] = p.added_n;
+        b.added_t[l] = p.added_t;
+        b.displaced[l] = p.displaced;
+        b.cable[l] = p.compression ? 0.0 : 1.0;
+        for (int c = 0; c < 3; ++c) {
+          b.x1[c][l] = k[e].x1(c);
+          b.x2[c][l] = k[e].x2(c);
+          b.v1[c][l] = k[e].v1(c);
+          b.v2[c][l] = k[e].v2(c);
+          b.a1[c][l] = k[e].a1(c);
+          b.a2[c][l] = k[e].a2(c);
+          b.uf1[c][l] = k[e].uf1(c);
+          b.uf2[c][l] = k[e].uf2(c);
+          b.af1[c][l] = k[e].af1(c);
+          b.af2[c][l] = k[e].af2(c);
+        }
+      }
+      EvaluateTrussBlock(&b, &w);
+      benchmark::DoNotOptimize(&b);
+    }
+  }
+  state.SetLabel(block ? std::string("EvaluateTrussBlock, ") + VectorIsaName(ActiveVectorIsa())
+                       : std::string("EvaluateTruss per element"));
+  state.counters["ns_per_element"] =
+      benchmark::Counter(static_cast<double>(ne), benchmark::Counter::kIsIterationInvariantRate |
+                                                      benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_TrussElement)->Arg(0)->Arg(1);
 
 // A whole dynamic run: 10 s at dt = 0.01 s (1000 steps), statics included in setup only.
 void BM_LineDynamicRun(benchmark::State& state) {

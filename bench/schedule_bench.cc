@@ -18,7 +18,11 @@
 //   (median of (simulated − measured) / measured). It also measures the 2-thread step (per-index
 //   graph) beside the 2-core prediction: this machine delivers about one core, so the two are NOT
 //   expected to agree. Counters: measured and simulated 1-thread step, predicted speedups, where
-//   efficiency falls below 50 %.
+//   efficiency falls below 50 %. Argument `system`: 0 the taut spread above, 1 the case study's model
+//   of as many lines (scenarios/case_study/semisub_<lines>.yaml, read from $FPS_CASE_STUDY_DIR, default
+//   scenarios/case_study under the working directory: run from the source tree): its hull (Morison
+//   members, radiation memory, excitation, drift, 200 wave components) and mixed lines. Its files
+//   are schedule_<coupling>_<lines>_case_study.csv; both CSVs end with a `system` column.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -26,12 +30,14 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <exception>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "bench/support/taut_spread.h"
 #include "engine/coupling/floating_system.h"
+#include "engine/io/scenario_loader.h"
 #include "tasks/graph/graph_runner.h"
 #include "tasks/observe/dispatch_overhead.h"
 #include "tasks/observe/task_recorder.h"
@@ -231,26 +237,107 @@ double WakeSeconds() {
   return (w != nullptr && *w != '\0' ? std::atof(w) : 6.0) * 1e-6;
 }
 
+// The case study's serial part is the hull RK4, and within it the members' Morison evaluations
+// (MorisonHull::Add: wet geometry and the fluid kinematics at ~116 wet points x 200 components),
+// four per step. Median wall time of one, at the system's current state, repeated (warm caches: in
+// the run they are colder, so what stays serial below is if anything overestimated).
+double MorisonEvaluationSeconds(engine::FloatingSystem* sys) {
+  engine::MorisonHull& hull = *sys->hull_build().members;
+  const engine::RigidBodyState s = sys->hull_state();
+  engine::LoadContext ctx;
+  ctx.t_s = sys->time();
+  engine::HullLoads loads;
+  std::vector<double> t;
+  for (int k = 0; k < 101; ++k) {
+    const auto t0 = Clock::now();
+    loads.Clear();
+    hull.Add(s, ctx, loads);
+    t.push_back(Seconds(t0, Clock::now()));
+  }
+  std::nth_element(t.begin(), t.begin() + t.size() / 2, t.end());
+  return t[t.size() / 2];
+}
+
+// What-if profiles for the case study (not implemented in the engine; bench/README.md): the four
+// Morison evaluations of a step, 4 t_m of the serial part, taken off the serial path.
+//   mode 1: each becomes a parallel phase of kHullChunks equal tasks before the line phase (an exact
+//           change: the points are independent), paying its own phase overheads;
+//   mode 2: the fluid kinematics of a step are evaluated once per distinct stage time (3) at the
+//           start-of-step pose, as kHullChunks tasks each inside the PREVIOUS step's line phase (it
+//           knows that pose): an approximation (the strips' kinematics frozen over the step, as the
+//           lines' are), with 3 t_m of work in the line phase and none serial.
+constexpr int kHullChunks = 16;
+tasks::StepProfile HullWhatIf(const tasks::StepProfile& typical, double t_m, int mode) {
+  tasks::StepProfile p = typical;
+  if (p.phases.empty()) return p;
+  tasks::StepProfile::Phase& lines = p.phases.front();
+  const double moved = std::min(4.0 * t_m, lines.serial_before_s);
+  lines.serial_before_s -= moved;
+  if (mode == 2) {
+    for (int k = 0; k < 3 * kHullChunks; ++k) lines.cost_s.push_back(3.0 * t_m / (3 * kHullChunks));
+    return p;
+  }
+  std::vector<tasks::StepProfile::Phase> phases;
+  const double rest = lines.serial_before_s / 4.0;  // the RK4's other serial work, between the stages
+  for (int stage = 0; stage < 4; ++stage) {
+    tasks::StepProfile::Phase h;
+    h.serial_before_s = rest;
+    h.cost_s.assign(kHullChunks, t_m / kHullChunks);
+    phases.push_back(h);
+  }
+  lines.serial_before_s = 0.0;
+  phases.push_back(lines);
+  for (std::size_t k = 1; k < p.phases.size(); ++k) phases.push_back(p.phases[k]);
+  p.phases = phases;
+  return p;
+}
+
+// The system of BM_SchedulePredict: 0 the taut spread, 1 the case study's model of n lines.
+engine::Scenario PredictScenario(int n, engine::CouplingKind kind, int system) {
+  if (system == 0) return bench::TautSpreadScenario(n, kind);
+  const char* d = std::getenv("FPS_CASE_STUDY_DIR");
+  const std::string dir = d != nullptr && *d != '\0' ? std::string(d) : std::string("scenarios/case_study");
+  engine::Scenario sc = engine::LoadScenarioFile(dir + "/semisub_" + std::to_string(n) + ".yaml");
+  sc.analysis.coupling.kind = kind;
+  sc.analysis.dt_s = kDt;
+  return sc;
+}
+
+const char* SystemLabel(int system) { return system == 0 ? "taut_spread" : "case_study"; }
+
 void BM_SchedulePredict(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
   const auto kind = static_cast<engine::CouplingKind>(state.range(1));
+  const int system = static_cast<int>(state.range(2));
+  engine::Scenario scenario;
+  try {
+    scenario = PredictScenario(n, kind, system);
+  } catch (const std::exception& e) {
+    state.SkipWithError((std::string("cannot load the case study (run from the source tree or set "
+                                     "FPS_CASE_STUDY_DIR): ") + e.what()).c_str());
+    for (auto _ : state) {
+    }
+    return;
+  }
   constexpr int kWarm = 20, kSteps = 40, kMaxCores = 128;
   for (auto _ : state) {
     // oneTBB applies the SMALLEST max_allowed_parallelism of all live global_control objects, so
     // every runner below lives in its own scope: a 1-thread runner alive would cap the 2-thread ones.
     std::vector<tasks::StepProfile> prof;
     std::vector<double> wall1;
+    double hull_eval_s = 0.0;  // one MorisonHull::Add (case study), for the what-if variants
     tasks::DispatchOverhead graph_in_situ, static_in_situ, graph_empty;
     {
       // The recorded run at one thread, one task per line (GraphRunner).
       tasks::GraphRunner graph1(n, 1);
       tasks::TaskRecorder rec(&graph1, n, 4096);
-      engine::FloatingSystem sys(bench::TautSpreadScenario(n, kind), &rec);
+      engine::FloatingSystem sys(scenario, &rec);
       sys.StartDynamics();
       for (int k = 0; k < kWarm; ++k) sys.Step(kDt);
       const std::int64_t first_phase = rec.phases_started();
       wall1 = RecordSteps(&sys, &rec, kSteps);
       prof = tasks::RecordedStepProfiles(rec);
+      if (system == 1 && sys.hull_build().members != nullptr) hull_eval_s = MorisonEvaluationSeconds(&sys);
       graph_in_situ = tasks::OverheadFromRecording(rec, first_phase, rec.phases_started());
       // For the record: the same fit on empty bodies (it misses the cold-cache part).
       graph_empty = tasks::MeasureDispatchOverhead(&graph1, n, 200);
@@ -260,7 +347,7 @@ void BM_SchedulePredict(benchmark::State& state) {
       // tasks are the per-index part alone, so the graph's extra per-task cost is the difference.
       tasks::PartitionedRunner static1(n, 1, tasks::PartitionOptions{tasks::Strategy::kStaticBlocks});
       tasks::TaskRecorder rs(&static1, n, 4096);
-      engine::FloatingSystem ss(bench::TautSpreadScenario(n, kind), &rs);
+      engine::FloatingSystem ss(scenario, &rs);
       ss.StartDynamics();
       for (int k = 0; k < kWarm; ++k) ss.Step(kDt);
       const std::int64_t f0 = rs.phases_started();
@@ -274,7 +361,7 @@ void BM_SchedulePredict(benchmark::State& state) {
       // The same system at two threads (per-index graph), for the record.
       tasks::GraphRunner graph2(n, 2);
       tasks::TaskRecorder rec2(&graph2, n, 4096);
-      engine::FloatingSystem sys2(bench::TautSpreadScenario(n, kind), &rec2);
+      engine::FloatingSystem sys2(scenario, &rec2);
       sys2.StartDynamics();
       for (int k = 0; k < kWarm; ++k) sys2.Step(kDt);
       wall2 = RecordSteps(&sys2, &rec2, kSteps);
@@ -305,7 +392,8 @@ void BM_SchedulePredict(benchmark::State& state) {
     const double measured1 = MedianOf(wall1), measured2 = MedianOf(wall2), error1 = MedianOf(err1);
 
     const std::string dir = CsvDir();
-    const std::string path = dir + "/schedule_" + CouplingLabel(kind) + "_" + std::to_string(n) + ".csv";
+    const std::string path = dir + "/schedule_" + CouplingLabel(kind) + "_" + std::to_string(n) +
+                             (system == 0 ? "" : "_case_study") + ".csv";
     std::FILE* f = std::fopen(path.c_str(), "w");
     const std::string summary_path = dir + "/schedule_summary.csv";
     std::FILE* fsum = std::fopen(summary_path.c_str(), "a");
@@ -318,7 +406,7 @@ void BM_SchedulePredict(benchmark::State& state) {
     std::fprintf(f,
                  "coupling,lines,strategy,cores,step_us,serial_runner_us,speedup,efficiency,imbalance,"
                  "critical_path_us,work_bound_us,serial_part_us,loss_serial_us,loss_overhead_us,loss_idle_us,"
-                 "limiter\n");
+                 "limiter,system\n");
     std::fseek(fsum, 0, SEEK_END);
     if (std::ftell(fsum) == 0)
       std::fprintf(fsum,
@@ -326,20 +414,27 @@ void BM_SchedulePredict(benchmark::State& state) {
                    "speedup_8,speedup_32,speedup_128,max_speedup,cores_below_half_efficiency,limiter_there,"
                    "serial_fraction,base_phase_ns,wake_ns,per_spawn_ns,per_task_ns,per_index_ns,fork_join2_ns,both_slots,"
                    "empty_phase_ns,empty_index_ns,typical_of_steps,typical_serial_runner_us,speedup_32_nowake,"
-                   "speedup_128_nowake\n");
+                   "speedup_128_nowake,system\n");
     struct Variant {
       const char* name;
       tasks::Strategy strategy;
       int split;
+      int hull = 0;  // what-if (case study): 1 the hull's members in parallel phases, 2 overlapped
     };
-    const Variant variants[] = {{"per_index", tasks::Strategy::kPerIndex, 1},
-                                {"static_blocks", tasks::Strategy::kStaticBlocks, 1},
-                                {"round_robin", tasks::Strategy::kRoundRobin, 1},
-                                {"lpt", tasks::Strategy::kLpt, 1},
-                                {"per_index_split2", tasks::Strategy::kPerIndex, 2}};
+    std::vector<Variant> variants = {{"per_index", tasks::Strategy::kPerIndex, 1},
+                                     {"static_blocks", tasks::Strategy::kStaticBlocks, 1},
+                                     {"round_robin", tasks::Strategy::kRoundRobin, 1},
+                                     {"lpt", tasks::Strategy::kLpt, 1},
+                                     {"per_index_split2", tasks::Strategy::kPerIndex, 2}};
+    if (hull_eval_s > 0.0) {
+      variants.push_back({"per_index_whatif_hull_parallel", tasks::Strategy::kPerIndex, 1, 1});
+      variants.push_back({"per_index_whatif_hull_overlapped", tasks::Strategy::kPerIndex, 1, 2});
+    }
     for (const Variant& v : variants) {
       // optimistic split: a free interface solve
-      const tasks::StepProfile p = v.split > 1 ? tasks::SplitTasks(typical, v.split, 0.0) : typical;
+      const tasks::StepProfile p = v.hull != 0     ? HullWhatIf(typical, hull_eval_s, v.hull)
+                                   : v.split > 1   ? tasks::SplitTasks(typical, v.split, 0.0)
+                                                   : typical;
       double sp8 = 0, sp32 = 0, sp128 = 0, sim2 = 0, serial_fraction = 0, max_speedup = 0;
       double sp32_nowake = 0, sp128_nowake = 0;
       int half = 0;
@@ -352,10 +447,10 @@ void BM_SchedulePredict(benchmark::State& state) {
         if (P == 1) c.overheads.per_phase_s = base1;  // no second thread to wake
         const tasks::SimResult r = tasks::SimulateStep(p, c);
         const char* limiter = Limiter(r);
-        std::fprintf(f, "%s,%d,%s,%d,%.3f,%.3f,%.4f,%.4f,%.4f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%s\n", CouplingLabel(kind),
+        std::fprintf(f, "%s,%d,%s,%d,%.3f,%.3f,%.4f,%.4f,%.4f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%s,%s\n", CouplingLabel(kind),
                      n, v.name, P, 1e6 * r.makespan_s, 1e6 * r.serial_runner_s, r.speedup, r.efficiency, r.imbalance,
                      1e6 * r.critical_path_s, 1e6 * r.work_bound_s, 1e6 * r.serial_part_s, 1e6 * r.loss_serial_s,
-                     1e6 * r.loss_overhead_s, 1e6 * r.loss_idle_s, limiter);
+                     1e6 * r.loss_overhead_s, 1e6 * r.loss_idle_s, limiter, SystemLabel(system));
         if (P == 1) serial_fraction = r.serial_part_s / r.serial_runner_s;
         if (P == 2) sim2 = r.makespan_s;
         if (P == 8) sp8 = r.speedup;
@@ -375,12 +470,12 @@ void BM_SchedulePredict(benchmark::State& state) {
           limiter_half = limiter;
         }
       }
-      std::fprintf(fsum, "%s,%d,%s,%.2f,%+.3f,%.2f,%.2f,%.3f,%.3f,%.3f,%.3f,%d,%s,%.4f,%.0f,%.0f,%.0f,%.0f,%.0f,%.0f,%.2f,%.0f,%.0f,%d,%.2f,%.3f,%.3f\n",
+      std::fprintf(fsum, "%s,%d,%s,%.2f,%+.3f,%.2f,%.2f,%.3f,%.3f,%.3f,%.3f,%d,%s,%.4f,%.0f,%.0f,%.0f,%.0f,%.0f,%.0f,%.2f,%.0f,%.0f,%d,%.2f,%.3f,%.3f,%s\n",
                    CouplingLabel(kind), n, v.name, 1e6 * measured1, 100 * error1, 1e6 * measured2, 1e6 * sim2, sp8,
                    sp32, sp128, max_speedup, half, limiter_half, serial_fraction, 1e9 * base1, 1e9 * wake, 1e9 * o.per_spawn_s,
                    1e9 * o.per_task_s, 1e9 * o.per_index_s, 1e9 * fork_join2, both, 1e9 * graph_empty.per_phase_s,
                    1e9 * graph_empty.per_index_s, typical_of, 1e6 * typical.SerialRunnerSeconds(), sp32_nowake,
-                   sp128_nowake);
+                   sp128_nowake, SystemLabel(system));
       if (v.strategy == tasks::Strategy::kPerIndex && v.split == 1) {
         state.counters["measured_1t_us"] = 1e6 * measured1;
         state.counters["sim_1t_err_pct"] = 100 * error1;
@@ -403,8 +498,9 @@ void BM_SchedulePredict(benchmark::State& state) {
 void PredictArgs(benchmark::internal::Benchmark* b) {
   for (int kind : {static_cast<int>(engine::CouplingKind::kWkc), static_cast<int>(engine::CouplingKind::kStcCondensed),
                    static_cast<int>(engine::CouplingKind::kStcGlobal)})
-    for (int n : {8, 16, 30, 63}) b->Args({n, kind});
-  b->ArgNames({"lines", "coupling"})->Unit(benchmark::kMillisecond)->Iterations(1);
+    for (int n : {8, 16, 30, 63}) b->Args({n, kind, 0});
+  b->Args({63, static_cast<int>(engine::CouplingKind::kWkc), 1});  // the case study's 63-line model
+  b->ArgNames({"lines", "coupling", "system"})->Unit(benchmark::kMillisecond)->Iterations(1);
 }
 BENCHMARK(BM_SchedulePredict)->Apply(PredictArgs);
 

@@ -13,11 +13,17 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double Seconds(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double>(b - a).count(); }
 
-PointMotion PointOf(const RigidBodyState& s, const Vec3& X) {
+PointMotion PointOf(const BodyPointFrame& f, const Vec3& X) {
   PointMotion p;
-  p.x = BodyPointPosition(s, X);
-  p.v = BodyPointVelocity(s, X);
+  p.x = f.Position(X);
+  p.v = f.Velocity(X);
   return p;
+}
+
+// Moment about the CG x_G of a force F at the body point X: (x_f − x_G) × F at the frame's pose.
+Vec3 MomentAboutCg(const BodyPointFrame& f, const Vec3& x_G, const Vec3& X, const Vec3& F) {
+  const Vec3 r = f.Position(X) - x_G;
+  return r.cross(F);
 }
 }  // namespace
 
@@ -94,7 +100,8 @@ WeakCoupling::WeakCoupling(std::vector<LineSolver*> lines, std::vector<FairleadM
       hull_(hull),
       schedule_(schedule),
       runner_(runner),
-      results_(lines_.size()) {
+      results_(lines_.size()),
+      line_moments_(lines_.size(), Vec3::Zero()) {
   FPS_DEMAND(lines_.size() == tops_.size() && lines_.size() == fairleads_.size() &&
                  lines_.size() == substeps_.size(),
              "lines " << lines_.size() << " tops " << tops_.size() << " fairleads " << fairleads_.size());
@@ -114,20 +121,22 @@ void WeakCoupling::PlaceFairleads(const RigidBodyState& s0) {
   for (std::size_t i = 0; i < lines_.size(); ++i) tops_[i]->Hold(BodyPointPosition(s0, fairleads_[i]));
 }
 
+// Sums in line order the top forces and their moments (line_moments_, formed per line beforehand).
 void WeakCoupling::ReduceLineLoads() {
   line_force_.setZero();
   line_moment_.setZero();
   for (std::size_t i = 0; i < lines_.size(); ++i) {
-    const Vec3& F = lines_[i]->top_force();
-    const Vec3 r = BodyPointPosition(state_, fairleads_[i]) - state_.position;
-    line_force_ += F;
-    line_moment_ += r.cross(F);
+    line_force_ += lines_[i]->top_force();
+    line_moment_ += line_moments_[i];
   }
 }
 
 void WeakCoupling::Start(const RigidBodyState& s0, double t0) {
   state_ = s0;
   t_ = t0;
+  const BodyPointFrame frame(state_);
+  for (std::size_t i = 0; i < lines_.size(); ++i)
+    line_moments_[i] = MomentAboutCg(frame, state_.position, fairleads_[i], lines_[i]->top_force());
   ReduceLineLoads();
 }
 
@@ -140,17 +149,25 @@ WkcStepReport WeakCoupling::Step(double dt) {
   const auto t1 = Clock::now();
   timings_.hull += Seconds(t0, t1);
 
-  for (std::size_t i = 0; i < lines_.size(); ++i)
-    tops_[i]->SetSegment(t_, PointOf(s0, fairleads_[i]), t_new, PointOf(s1, fairleads_[i]));
-  runner_->ForEach(static_cast<int>(lines_.size()), [&](int i) {
+  // Each line's task also prescribes its own fairlead and, once advanced, forms the moment of its
+  // top force about the CG at t_{n+1} (its own slots only): what stays serial is the RK4 and the
+  // ordered sums. The hull models with memory (the radiation convolution) take the accepted state
+  // in line 0's task: AcceptStep needs s1 only and no line reads the hull models, so it overlaps the
+  // line phase (the same call with the same arguments as after the join: the same bits).
+  const BodyPointFrame f0(s0), f1(s1);
+  const int n = static_cast<int>(lines_.size());
+  runner_->ForEach(n, [&](int i) {
+    if (i == 0) hull_->AcceptStep(s1, t_new);
+    tops_[i]->SetSegment(t_, PointOf(f0, fairleads_[i]), t_new, PointOf(f1, fairleads_[i]));
     results_[i] = AdvanceInSubsteps(*lines_[i], dt, substeps_[i]);
+    line_moments_[i] = MomentAboutCg(f1, s1.position, fairleads_[i], lines_[i]->top_force());
   });
   const auto t2 = Clock::now();
   timings_.lines += Seconds(t1, t2);
 
   state_ = s1;
   t_ = t_new;
-  hull_->AcceptStep(state_, t_);
+  if (n == 0) hull_->AcceptStep(state_, t_);  // a free hull: no line task to carry it
   ReduceLineLoads();
   timings_.reduction += Seconds(t2, Clock::now());
   ++timings_.steps;

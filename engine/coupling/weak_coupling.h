@@ -6,7 +6,8 @@
 //   2. prescribe: every fairlead follows the cubic Hermite curve through its positions and
 //      velocities at t_n and t_{n+1} (FairleadMotion);
 //   3. lines: each line advances with its own implicit integrator in k_i substeps of Δt/k_i (its own
-//      time step; subcycling) — independent, the parallel part (ParallelRunner);
+//      time step; subcycling) — independent, the parallel part (ParallelRunner; each line's task
+//      also does its own step 2 and the moment of its top force for step 4);
 //   4. reduce: line top forces summed in line order into the force and moment about the CG at t_{n+1}.
 // Written as the loop above, the lag is: the hull step uses the line loads of the start of the step.
 #include <chrono>
@@ -91,6 +92,7 @@ class WeakCoupling {
   double t_ = 0.0;
   Vec3 line_force_ = Vec3::Zero(), line_moment_ = Vec3::Zero();
   std::vector<StepResult> results_;
+  std::vector<Vec3> line_moments_;  // per line: its top force's moment about the CG (ReduceLineLoads)
   HullLoads last_loads_;
   WkcTimings timings_;
 };

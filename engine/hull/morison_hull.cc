@@ -99,6 +99,10 @@ MorisonHull::MorisonHull(std::vector<HullMemberSpec> members, double rho_kg_m3, 
   points_.assign(n_points, Vec3::Zero());
   u_fluid_.assign(n_points, Vec3::Zero());
   a_fluid_.assign(n_points, Vec3::Zero());
+  wet_index_.assign(n_points, 0);
+  wet_points_.assign(n_points, Vec3::Zero());
+  wet_u_.assign(n_points, Vec3::Zero());
+  wet_a_.assign(n_points, Vec3::Zero());
 }
 
 void MorisonHull::Evaluate(const FluidField& field, const RigidBodyState& s, double t_s,
@@ -157,7 +161,24 @@ void MorisonHull::Evaluate(const FluidField& field, const RigidBodyState& s, dou
       points_[n_strips + 2 * j + end] = w.point;
     }
   }
-  if (need_kinematics) field.Kinematics(points_, t_s, scale, u_fluid_, a_fluid_);
+  if (!need_kinematics) return;
+  // The fluid is needed only where AccumulateHydrodynamic reads it: wet strips and wet closed caps
+  // (a dry strip or an open end is skipped there). Each point's kinematics do not depend on the
+  // others, so evaluating the wet ones alone gives them the same bits; the rest are set to zero.
+  std::size_t n_wet = 0;
+  for (std::size_t k = 0; k < n_strips; ++k)
+    if (strips_[k].volume > 0.0) wet_index_[n_wet++] = k;
+  for (std::size_t c = 0; c < caps_.size(); ++c)
+    if (caps_[c].volume > 0.0) wet_index_[n_wet++] = n_strips + c;
+  for (std::size_t i = 0; i < n_wet; ++i) wet_points_[i] = points_[wet_index_[i]];
+  const std::span<Vec3> u_wet(wet_u_.data(), n_wet), a_wet(wet_a_.data(), n_wet);
+  field.Kinematics(std::span<const Vec3>(wet_points_.data(), n_wet), t_s, scale, u_wet, a_wet);
+  for (auto& u : u_fluid_) u.setZero();
+  for (auto& a : a_fluid_) a.setZero();
+  for (std::size_t i = 0; i < n_wet; ++i) {
+    u_fluid_[wet_index_[i]] = wet_u_[i];
+    a_fluid_[wet_index_[i]] = wet_a_[i];
+  }
 }
 
 // Buoyancy ρ g V_i ẑ at each wet centroid of the buoyant members; moment (p_i − x_G) × f.

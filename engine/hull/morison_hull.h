@@ -14,7 +14,8 @@
 //
 // Loads per strip (ρ water density, global components, lever r_i = p_i − x_G, P = I − e eᵀ):
 //   kinematics at p_i: strip velocity v_i = v + ω_g × r_i (ω_g = Aᵀ ω); fluid u_f, a_f from ONE batched
-//   FluidField::Kinematics call per Add over all wet centroids and caps, FieldScale from the context.
+//   FluidField::Kinematics call per Add over the wet centroids of the wet strips and closed caps (the
+//   dry ones carry no load), FieldScale from the context.
 //   drag (normal)       f_D = ½ ρ Cd_normal D l_i |u_rn| u_rn,          u_rn = P (u_f − v_i)
 //   Froude–Krylov        f_K = ρ V_i a_f  (the FULL vector: the undisturbed pressure gradient integrated
 //                        over the wet volume, −∫∇p dV = ρ ∫ a_f dV; for a closed submerged member its axial
@@ -177,6 +178,9 @@ class MorisonHull final : public HullLoadModel {
   std::vector<Vec3> points_;     // kinematics points: strips, then caps
   std::vector<Vec3> u_fluid_;
   std::vector<Vec3> a_fluid_;
+  // The wet points (wet strips, wet closed caps) of the last evaluation, where the fluid is needed.
+  std::vector<std::size_t> wet_index_;  // their slots in points_
+  std::vector<Vec3> wet_points_, wet_u_, wet_a_;
   std::vector<double> waterplane_;  // per strip: waterplane area (diagnostics)
 };
 

@@ -110,22 +110,37 @@ void RadiationMemory::AcceptStep(const RigidBodyState& s, double t_s) {
   const std::size_t size = history_.size();
   if (std::abs(t_s - t_last_s_) <= kTimeSlackFraction * dt) {
     history_[head_] = xdot;  // the initial state: replaces h_0
+    t_last_s_ = t_s;
+    UpdateSums(/*shifted_only=*/false);
   } else {
     FPS_DEMAND(std::abs(t_s - t_last_s_ - dt) <= kTimeSlackFraction * dt,
                "radiation memory needs accepted steps of exactly dt=" << dt << ": last t=" << t_last_s_
                                                                       << ", now t=" << t_s);
     head_ = (head_ + size - 1) % size;  // the oldest sample's slot becomes h_0
     history_[head_] = xdot;
+    t_last_s_ = t_s;
+    // After the shift h'_n = h_{n-1} for n >= 1 (only the oldest sample was overwritten), so the new
+    // Q' = Σ w_n K_n h'_n is the old P term by term: the same products summed in the same order, the
+    // same bits. Only P' (which holds the new h'_0) is summed again: half the work of both.
+    sum_aligned_ = sum_shifted_;
+    UpdateSums(/*shifted_only=*/true);
   }
-  t_last_s_ = t_s;
-  UpdateSums();
 }
 
-void RadiationMemory::UpdateSums() {
+void RadiationMemory::UpdateSums(bool shifted_only) {
   const std::size_t size = history_.size();
   const std::size_t n_last = size - 1;  // N
   Vec6 p = Vec6::Zero(), q = Vec6::Zero();
   std::size_t prev = head_;  // index of h_{n-1}
+  if (shifted_only) {
+    for (std::size_t n = 1; n <= n_last; ++n) {
+      const double w = n == n_last ? 0.5 : 1.0;
+      p.noalias() += w * (kernel_.k[n] * history_[prev]);
+      prev = prev + 1 == size ? 0 : prev + 1;
+    }
+    sum_shifted_ = p;
+    return;
+  }
   for (std::size_t n = 1; n <= n_last; ++n) {
     const std::size_t cur = prev + 1 == size ? 0 : prev + 1;
     const double w = n == n_last ? 0.5 : 1.0;

@@ -54,7 +54,8 @@ RetardationKernel ComputeRetardationKernel(const RadiationTable& table, double d
 // exactly the accepted history, stages 2-3 (c = ½) midpoints, stage 4 and implicit iterates at
 // t_{m+1} (c = 1) the history shifted by one step; the error is O(dt²), and every stage sees its own
 // velocity at τ = 0. Since u_n is affine in c, Σ K_n h_{n-1} and Σ K_n h_n are formed once per
-// AcceptStep and Add() costs O(1).
+// AcceptStep and Add() costs O(1); and since the new Σ K_n h_n is the previous Σ K_n h_{n-1} after
+// the history shifts by one step, an AcceptStep sums only one of them: N products of 6×6 by 6.
 // The body is taken at rest before start_time_s. AcceptStep at t = start_time_s (re)sets h_0 to the
 // initial velocity; afterwards AcceptStep must come every dt exactly (FPS_DEMAND).
 // Add() puts A∞ (moved to the CG) into out.added_mass and -I (force at O, moment moved to the CG)
@@ -74,7 +75,8 @@ class RadiationMemory final : public HullLoadModel {
 
  private:
   double StageFraction(double t_s) const;
-  void UpdateSums();
+  // P and Q from the history; shifted_only: P alone (Q already set, see AcceptStep).
+  void UpdateSums(bool shifted_only);
 
   RetardationKernel kernel_;
   Mat6 added_mass_inf_;

@@ -12,6 +12,7 @@
 //   d/dt(I_g ω_g) = I_g ω̇_g + ω_g × (I_g ω_g).
 // Back to body components: ω̇_g = d/dt(Aᵀ ω) = Skew(ω_g) Aᵀ ω + Aᵀ ω̇ = Aᵀ ω̇ exactly (ω_g × ω_g = 0),
 // so ω̇_body = A ω̇_g.
+#include "engine/core/rotations.h"
 #include "engine/core/types.h"
 #include "engine/hull/hull_types.h"
 
@@ -74,6 +75,25 @@ Vec3 BodyPointVelocity(const RigidBodyState& s, const Vec3& X_body);
 // RigidBodyDerivative (velocity_dot, omega_dot).
 Vec3 BodyPointAcceleration(const RigidBodyState& s, const Vec3& a_G, const Vec3& omega_dot_body,
                            const Vec3& X_body);
+
+// Many body-fixed points of one pose (WkC: every fairlead at t_n and t_{n+1}, and the moments of the
+// line loads): Aᵀ = BodyToGlobal(θ) and ω_g = Aᵀ ω are computed once instead of per point (each is
+// six trigonometric calls). Position and Velocity evaluate the same expressions as
+// BodyPointPosition and BodyPointVelocity, so they give the same bits (tests/hull_step_cost_test.cc).
+class BodyPointFrame {
+ public:
+  explicit BodyPointFrame(const RigidBodyState& s)
+      : position_(s.position), velocity_(s.velocity), At_(BodyToGlobal(s.euler)), omega_g_(At_ * s.omega) {}
+  // x = x_G + Aᵀ X.
+  Vec3 Position(const Vec3& X_body) const { return position_ + At_ * X_body; }
+  // ẋ = v + ω_g × (Aᵀ X).
+  Vec3 Velocity(const Vec3& X_body) const { return velocity_ + omega_g_.cross(At_ * X_body); }
+
+ private:
+  Vec3 position_, velocity_;
+  Mat3 At_;
+  Vec3 omega_g_;
+};
 
 // ω_g = Aᵀ ω.
 Vec3 GlobalOmega(const RigidBodyState& s);

@@ -59,13 +59,14 @@ void WaveDrift::Add(const RigidBodyState& s, const LoadContext& ctx, HullLoads& 
     return;
   }
   const double s2 = ctx.scale.waves * ctx.scale.waves;
+  auto load = [this](double t) { return LoadAtReference(t); };
   if (hold_mean_) {
-    const Vec6 f = mode_ == DriftMode::kMean ? mean_ : Vec6(mean_ + s2 * (LoadAtReference(ctx.t_s) - mean_));
+    const Vec6 f = mode_ == DriftMode::kMean ? mean_ : Vec6(mean_ + s2 * (cache_.Get(ctx.t_s, load) - mean_));
     AddLoadAtReference(ReferenceOffset(s, p_GO_body_), f, out);
     return;
   }
   if (s2 == 0.0) return;
-  AddLoadAtReference(ReferenceOffset(s, p_GO_body_), s2 * LoadAtReference(ctx.t_s), out);
+  AddLoadAtReference(ReferenceOffset(s, p_GO_body_), s2 * cache_.Get(ctx.t_s, load), out);
 }
 
 }  // namespace fps::engine

@@ -33,6 +33,7 @@
 #include "engine/core/types.h"
 #include "engine/environment/airy_waves.h"
 #include "engine/hull/hull_types.h"
+#include "engine/hull/load_cache.h"
 #include "engine/hull/wamit_files.h"
 
 namespace fps::engine {
@@ -67,6 +68,7 @@ class WaveDrift final : public HullLoadModel {
   std::vector<Term> terms_;
   Vec6 mean_ = Vec6::Zero();
   Vec3 p_GO_body_;
+  LoadCache cache_;  // LoadAtReference by time (kNewman)
 };
 
 }  // namespace fps::engine

@@ -53,7 +53,8 @@ Vec6 WaveExcitation::LoadAtReference(double t_s) const {
 
 void WaveExcitation::Add(const RigidBodyState& s, const LoadContext& ctx, HullLoads& out) {
   if (ctx.scale.waves == 0.0) return;
-  AddLoadAtReference(ReferenceOffset(s, p_GO_body_), ctx.scale.waves * LoadAtReference(ctx.t_s), out);
+  const Vec6& f = cache_.Get(ctx.t_s, [this](double t) { return LoadAtReference(t); });
+  AddLoadAtReference(ReferenceOffset(s, p_GO_body_), ctx.scale.waves * f, out);
 }
 
 }  // namespace fps::engine

@@ -18,6 +18,7 @@
 #include "engine/core/types.h"
 #include "engine/environment/airy_waves.h"
 #include "engine/hull/hull_types.h"
+#include "engine/hull/load_cache.h"
 #include "engine/hull/wamit_files.h"
 
 namespace fps::engine {
@@ -46,6 +47,7 @@ class WaveExcitation final : public HullLoadModel {
   };
   std::vector<Term> terms_;  // components above the table's frequencies are left out
   Vec3 p_GO_body_;
+  LoadCache cache_;  // LoadAtReference by time
 };
 
 }  // namespace fps::engine

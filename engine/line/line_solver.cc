@@ -117,28 +117,64 @@ bool LineSolver::Evaluate(const double* d, const double* v, const double* abar, 
   const int nb = J_.size();
 
   double max_tension = 0.0;
-  TrussResult res;
-  TrussTangent tan;
-  for (int e = 0; e + 1 < nn; ++e) {
-    const TrussKinematics k{x_[e],      x_[e + 1],  v_[e],  v_[e + 1],  abar_[e],
-                            abar_[e + 1], uf_[e],   uf_[e + 1], af_[e], af_[e + 1]};
-    EvaluateTruss(model_.elements[e], k, &res, w, w != nullptr ? &tan : nullptr, allow_compression_);
-    g_[e] += res.g1;
-    g_[e + 1] += res.g2;
-    in_[e] += res.i1;
-    in_[e + 1] += res.i2;
-    tension_[e] = res.tension;
-    max_tension = std::max(max_tension, std::abs(res.tension));
-    if (w != nullptr) {
-      // Block b = node - 1, valid for 0 <= b < nb (nb = num_free_, or num_free_ + 1 with the top
-      // node as the last block in coupled mode).
-      const int bi = e - 1, bj = e;
-      const bool fi = bi >= 0, fj = bj < nb;
-      if (fi) J_.diag[bi] += tan.k[0][0];
-      if (fj) J_.diag[bj] += tan.k[1][1];
-      if (fi && fj) {
-        J_.upper[bi] += tan.k[0][1];
-        J_.lower[bi] += tan.k[1][0];
+  // The elements in blocks of kTrussLanes (EvaluateTrussBlock: EvaluateTruss vectorised across
+  // elements, the same bits), then added in element order exactly as one element at a time: each
+  // node's g and M a, and each tangent block, receive their contributions in the same order.
+  const int ne = nn - 1;
+  TrussBlock& blk = block_;
+  for (int e0 = 0; e0 < ne; e0 += kTrussLanes) {
+    const int lanes = std::min(kTrussLanes, ne - e0);
+    for (int l = 0; l < kTrussLanes; ++l) {
+      const int e = e0 + std::min(l, lanes - 1);  // unused lanes repeat the block's last element
+      const ElementProps& p = model_.elements[e];
+      blk.L0[l] = p.L0;
+      blk.EA[l] = p.EA;
+      blk.c_axial[l] = p.c_axial;
+      blk.mass[l] = p.mass;
+      blk.wet_weight[l] = p.wet_weight;
+      blk.drag_n[l] = p.drag_n;
+      blk.drag_t[l] = p.drag_t;
+      blk.added_n[l] = p.added_n;
+      blk.added_t[l] = p.added_t;
+      blk.displaced[l] = p.displaced;
+      blk.cable[l] = !p.compression && !allow_compression_ ? 1.0 : 0.0;
+      for (int c = 0; c < 3; ++c) {
+        blk.x1[c][l] = x_[e](c);
+        blk.x2[c][l] = x_[e + 1](c);
+        blk.v1[c][l] = v_[e](c);
+        blk.v2[c][l] = v_[e + 1](c);
+        blk.a1[c][l] = abar_[e](c);
+        blk.a2[c][l] = abar_[e + 1](c);
+        blk.uf1[c][l] = uf_[e](c);
+        blk.uf2[c][l] = uf_[e + 1](c);
+        blk.af1[c][l] = af_[e](c);
+        blk.af2[c][l] = af_[e + 1](c);
+      }
+    }
+    EvaluateTrussBlock(&blk, w);
+    for (int l = 0; l < lanes; ++l) {
+      const int e = e0 + l;
+      for (int c = 0; c < 3; ++c) {
+        g_[e](c) += blk.g1[c][l];
+        g_[e + 1](c) += blk.g2[c][l];
+        in_[e](c) += blk.i1[c][l];
+        in_[e + 1](c) += blk.i2[c][l];
+      }
+      tension_[e] = blk.tension[l];
+      max_tension = std::max(max_tension, std::abs(blk.tension[l]));
+      if (w != nullptr) {
+        // Block b = node - 1, valid for 0 <= b < nb (nb = num_free_, or num_free_ + 1 with the top
+        // node as the last block in coupled mode).
+        const int bi = e - 1, bj = e;
+        const bool fi = bi >= 0, fj = bj < nb;
+        for (int q = 0; q < 9; ++q) {
+          if (fi) J_.diag[bi].data()[q] += blk.k00[q][l];
+          if (fj) J_.diag[bj].data()[q] += blk.k11[q][l];
+          if (fi && fj) {
+            J_.upper[bi].data()[q] += blk.k01[q][l];
+            J_.lower[bi].data()[q] += blk.k10[q][l];
+          }
+        }
       }
     }
   }

@@ -152,6 +152,7 @@ class LineSolver final : public NewmarkSystem {
   TangentMode tangent_mode_ = TangentMode::kLu;
   NewmarkIntegrator integrator_;
   Eigen::VectorXd work_d_, work_v_, work_a_, work_i_, work_g_, work_r_;
+  TrussBlock block_;  // Evaluate's elements, kTrussLanes at a time (EvaluateTrussBlock)
 };
 
 }  // namespace fps::engine

@@ -1,6 +1,14 @@
 #include "engine/line/truss_element.h"
 
+#include <bit>
 #include <cmath>
+#include <cstdint>
+
+#if defined(__x86_64__) && defined(__GNUC__)
+#include <immintrin.h>
+#endif
+
+#include "engine/environment/airy_kernels.h"
 
 namespace fps::engine {
 namespace {
@@ -149,6 +157,282 @@ void EvaluateSeabedNode(const SeabedModel& sb, double contact_m2, const Vec3& x,
   // Through f_n: d f_n/dz = -d f_n/dp, d f_n/dv_z as above.
   (*tangent)(0, 2) += mu * th * ux * (fx * -dfn_dp + fv * dfn_dvz);
   (*tangent)(1, 2) += mu * th * uy * (fx * -dfn_dp + fv * dfn_dvz);
+}
+
+// ---- EvaluateTrussBlock --------------------------------------------------------------------------
+// EvaluateTruss above, rewritten per lane with the reductions spelled out in the order Eigen 3.4
+// evaluates them for Vector3d in this build (SSE2 packets of two; FPS_NATIVE may change Eigen's
+// choice, and the test would then show it): a.dot(b) and squaredNorm (a0 b0 + a1 b1) + a2 b2; a
+// Matrix3d times Vector3d, rows 0 and 1 (P_i0 v0 + P_i1 v1) + P_i2 v2 but row 2
+// P_20 v0 + (P_21 v1 + P_22 v2) (measured on 10^5 random products: no other order matches). Every
+// Eigen expression of EvaluateTruss reduced to its per-entry operations in their order (scalar
+// factors left to right, then the vector), and each branch an exact select of the value the branch
+// would produce. The lanes are independent, so the loops vectorise; tests/truss_kernel_test.cc
+// checks the bits against EvaluateTruss on every instruction set this machine has.
+namespace {
+
+constexpr int kL = kTrussLanes;
+
+[[gnu::always_inline]] inline double Dot3(double a0, double a1, double a2, double b0, double b1, double b2) {
+  return (a0 * b0 + a1 * b1) + a2 * b2;
+}
+[[gnu::always_inline]] inline double Abs(double x) { return __builtin_fabs(x); }
+// mask ? a : b for a mask of all bits or none, in integer operations: the bits of a or of b exactly,
+// and branch-free for the baseline and AVX2 variants too (whose compare-and-blend of doubles GCC
+// does not if-convert in this loop).
+[[gnu::always_inline]] inline double Select(std::uint64_t mask, double a, double b) {
+  const std::uint64_t bits = (std::bit_cast<std::uint64_t>(a) & mask) | (std::bit_cast<std::uint64_t>(b) & ~mask);
+  return std::bit_cast<double>(bits);
+}
+
+// What the tangent needs per lane, from the residual pass (one array per quantity, lane-indexed).
+struct TangentScratch {
+  double e[3][kL], urn[3][kL], Pdv[3][kL], u_e[3][kL], pa1[3][kL], pa2[3][kL];
+  std::uint64_t slack[kL], damping[kL], has_w[kL];  // all bits set where true, else 0 (for Select)
+  double kax_e[kL], kax_p[kL], kax_c[kL], cax_e[kL], dfdur_e[kL], c2[kL], urn_norm[kL], drag_n[kL],
+      drag_n_s[kL], s_scale[kL], hi[kL], e_a1[kL], e_a2[kL], mass[kL], added_n[kL], added_t[kL];
+};
+
+// sqrt of every lane of x, in place, by the SSE2 instruction (correctly rounded: the bits of
+// std::sqrt; in the AVX variants it is VEX-encoded), not the libm call std::sqrt becomes under errno
+// semantics, which GCC does not vectorise (and no per-function option turns errno off in GCC 12).
+[[gnu::always_inline]] inline void SqrtLanes(double* x) {
+#if defined(__x86_64__) && defined(__GNUC__)
+  for (int l = 0; l < kL; l += 2) _mm_storeu_pd(x + l, _mm_sqrt_pd(_mm_loadu_pd(x + l)));
+#else
+  for (int l = 0; l < kL; ++l) x[l] = std::sqrt(x[l]);
+#endif
+}
+
+// Per-lane values handed between the residual pass's loops (split where a square root is taken).
+struct ResidualScratch {
+  double len[kL], urn_norm[kL];
+};
+
+// The residual pass: TrussResult per lane, and (kTangent) the tangent's per-lane quantities.
+template <bool kTangent>
+[[gnu::always_inline]] inline void ResidualPass(TrussBlock* __restrict b, TangentScratch* __restrict t,
+                                               double fx, double ix) {
+  ResidualScratch r;
+  for (int l = 0; l < kL; ++l) {
+    const double dx0 = b->x2[0][l] - b->x1[0][l], dx1 = b->x2[1][l] - b->x1[1][l], dx2 = b->x2[2][l] - b->x1[2][l];
+    r.len[l] = Dot3(dx0, dx1, dx2, dx0, dx1, dx2);
+  }
+  SqrtLanes(r.len);
+  for (int l = 0; l < kL; ++l) {
+    const double dx0 = b->x2[0][l] - b->x1[0][l], dx1 = b->x2[1][l] - b->x1[1][l], dx2 = b->x2[2][l] - b->x1[2][l];
+    const double len = r.len[l];
+    const double e0 = dx0 / len, e1 = dx1 / len, e2 = dx2 / len;
+    const double ur0 = 0.5 * (b->uf1[0][l] + b->uf2[0][l]) - 0.5 * (b->v1[0][l] + b->v2[0][l]);
+    const double ur1 = 0.5 * (b->uf1[1][l] + b->uf2[1][l]) - 0.5 * (b->v1[1][l] + b->v2[1][l]);
+    const double ur2 = 0.5 * (b->uf1[2][l] + b->uf2[2][l]) - 0.5 * (b->v1[2][l] + b->v2[2][l]);
+    const double s = Dot3(ur0, ur1, ur2, e0, e1, e2);
+    const double urn0 = ur0 - s * e0, urn1 = ur1 - s * e1, urn2 = ur2 - s * e2;
+    r.urn_norm[l] = Dot3(urn0, urn1, urn2, urn0, urn1, urn2);
+  }
+  SqrtLanes(r.urn_norm);
+  for (int l = 0; l < kL; ++l) {
+    const double dx0 = b->x2[0][l] - b->x1[0][l], dx1 = b->x2[1][l] - b->x1[1][l], dx2 = b->x2[2][l] - b->x1[2][l];
+    const double len = r.len[l];
+    const double e0 = dx0 / len, e1 = dx1 / len, e2 = dx2 / len;
+    const double L0 = b->L0[l];
+    // N = EA eps + c deps/dt
+    const double dv0 = b->v2[0][l] - b->v1[0][l], dv1 = b->v2[1][l] - b->v1[1][l], dv2 = b->v2[2][l] - b->v1[2][l];
+    const double strain = (len - L0) / L0;
+    const double strain_rate = Dot3(e0, e1, e2, dv0, dv1, dv2) / L0;
+    const double N_raw = b->EA[l] * strain + b->c_axial[l] * strain_rate;
+    const bool slack = (b->cable[l] != 0.0) & (N_raw < 0.0);
+    const double N = slack ? 0.0 : N_raw;
+    // Morison (u_r and its normal part recomputed: the same operations as in the loop above)
+    const double ur0 = 0.5 * (b->uf1[0][l] + b->uf2[0][l]) - 0.5 * (b->v1[0][l] + b->v2[0][l]);
+    const double ur1 = 0.5 * (b->uf1[1][l] + b->uf2[1][l]) - 0.5 * (b->v1[1][l] + b->v2[1][l]);
+    const double ur2 = 0.5 * (b->uf1[2][l] + b->uf2[2][l]) - 0.5 * (b->v1[2][l] + b->v2[2][l]);
+    const double s = Dot3(ur0, ur1, ur2, e0, e1, e2);
+    const double urn0 = ur0 - s * e0, urn1 = ur1 - s * e1, urn2 = ur2 - s * e2;
+    const double urn_norm = r.urn_norm[l];
+    const double drag_n = b->drag_n[l], drag_t = b->drag_t[l];
+    const double dnu = drag_n * urn_norm;
+    const double dts = drag_t * Abs(s) * s;
+    const double fd0 = dnu * urn0 + dts * e0, fd1 = dnu * urn1 + dts * e1, fd2 = dnu * urn2 + dts * e2;
+    const double af0 = 0.5 * (b->af1[0][l] + b->af2[0][l]), af1 = 0.5 * (b->af1[1][l] + b->af2[1][l]),
+                 af2 = 0.5 * (b->af1[2][l] + b->af2[2][l]);
+    const double e_af = Dot3(e0, e1, e2, af0, af1, af2);
+    const double disp = b->displaced[l], added_n = b->added_n[l], added_t = b->added_t[l];
+    const double at_eaf = added_t * e_af;
+    const double ff0 = disp * af0 + added_n * (af0 - e_af * e0) + at_eaf * e0;
+    const double ff1 = disp * af1 + added_n * (af1 - e_af * e1) + at_eaf * e1;
+    const double ff2 = disp * af2 + added_n * (af2 - e_af * e2) + at_eaf * e2;
+    // Residual
+    const double h0 = 0.5 * (fd0 + ff0) - 0.0, h1 = 0.5 * (fd1 + ff1) - 0.0,
+                 h2 = 0.5 * (fd2 + ff2) - 0.5 * b->wet_weight[l];
+    const double mN = -N;
+    b->g1[0][l] = mN * e0 - h0;
+    b->g1[1][l] = mN * e1 - h1;
+    b->g1[2][l] = mN * e2 - h2;
+    b->g2[0][l] = N * e0 - h0;
+    b->g2[1][l] = N * e1 - h1;
+    b->g2[2][l] = N * e2 - h2;
+    const double a10 = b->a1[0][l], a11 = b->a1[1][l], a12 = b->a1[2][l];
+    const double a20 = b->a2[0][l], a21 = b->a2[1][l], a22 = b->a2[2][l];
+    const double e_a1 = Dot3(e0, e1, e2, a10, a11, a12), e_a2 = Dot3(e0, e1, e2, a20, a21, a22);
+    const double mass = b->mass[l];
+    const double at1 = added_t * e_a1, at2 = added_t * e_a2;
+    b->i1[0][l] = 0.5 * (mass * a10 + added_n * (a10 - e_a1 * e0) + at1 * e0);
+    b->i1[1][l] = 0.5 * (mass * a11 + added_n * (a11 - e_a1 * e1) + at1 * e1);
+    b->i1[2][l] = 0.5 * (mass * a12 + added_n * (a12 - e_a1 * e2) + at1 * e2);
+    b->i2[0][l] = 0.5 * (mass * a20 + added_n * (a20 - e_a2 * e0) + at2 * e0);
+    b->i2[1][l] = 0.5 * (mass * a21 + added_n * (a21 - e_a2 * e1) + at2 * e1);
+    b->i2[2][l] = 0.5 * (mass * a22 + added_n * (a22 - e_a2 * e2) + at2 * e2);
+    b->tension[l] = N;
+    b->strain[l] = strain;
+    if constexpr (kTangent) {
+      const double c_axial = b->c_axial[l];
+      // P = I - e e^T; Eigen's Matrix3d * Vector3d with SSE2 packets: rows 0-1 as one packet, summed
+      // over the columns in order; row 2 by the scalar unrolled reduction, last two terms first.
+      const double P00 = 1.0 - e0 * e0, P01 = 0.0 - e0 * e1, P02 = 0.0 - e0 * e2;
+      const double P10 = 0.0 - e1 * e0, P11 = 1.0 - e1 * e1, P12 = 0.0 - e1 * e2;
+      const double P20 = 0.0 - e2 * e0, P21 = 0.0 - e2 * e1, P22 = 1.0 - e2 * e2;
+      t->Pdv[0][l] = (P00 * dv0 + P01 * dv1) + P02 * dv2;
+      t->Pdv[1][l] = (P10 * dv0 + P11 * dv1) + P12 * dv2;
+      t->Pdv[2][l] = P20 * dv0 + (P21 * dv1 + P22 * dv2);
+      t->e[0][l] = e0;
+      t->e[1][l] = e1;
+      t->e[2][l] = e2;
+      t->urn[0][l] = urn0;
+      t->urn[1][l] = urn1;
+      t->urn[2][l] = urn2;
+      t->slack[l] = slack ? ~std::uint64_t{0} : 0;
+      t->damping[l] = (!slack) & (c_axial != 0.0) ? ~std::uint64_t{0} : 0;
+      t->has_w[l] = urn_norm > 0.0 ? ~std::uint64_t{0} : 0;
+      t->kax_e[l] = b->EA[l] / L0;
+      t->kax_p[l] = N / len;
+      t->kax_c[l] = c_axial / (L0 * len);
+      t->cax_e[l] = c_axial / L0;
+      const double abs_s = Abs(s);
+      const double dadd = added_t - added_n;
+      t->dfdur_e[l] = 2.0 * drag_t * abs_s;
+      const double c1 = -drag_n * urn_norm + 2.0 * drag_t * abs_s;
+      t->c2[l] = -drag_n * s * urn_norm + drag_t * abs_s * s + dadd * e_af;
+      t->u_e[0][l] = c1 * urn0 + dadd * (af0 - e_af * e0);
+      t->u_e[1][l] = c1 * urn1 + dadd * (af1 - e_af * e1);
+      t->u_e[2][l] = c1 * urn2 + dadd * (af2 - e_af * e2);
+      t->urn_norm[l] = urn_norm;
+      t->drag_n[l] = drag_n;
+      t->drag_n_s[l] = drag_n * s;
+      t->s_scale[l] = -0.5 * fx / len;
+      t->hi[l] = 0.5 * ix * dadd / len;
+      t->pa1[0][l] = a10 - e_a1 * e0;
+      t->pa1[1][l] = a11 - e_a1 * e1;
+      t->pa1[2][l] = a12 - e_a1 * e2;
+      t->pa2[0][l] = a20 - e_a2 * e0;
+      t->pa2[1][l] = a21 - e_a2 * e1;
+      t->pa2[2][l] = a22 - e_a2 * e2;
+      t->e_a1[l] = e_a1;
+      t->e_a2[l] = e_a2;
+      t->mass[l] = mass;
+      t->added_n[l] = added_n;
+      t->added_t[l] = added_t;
+    }
+  }
+}
+
+// Entry (i, j) of the four tangent blocks on every lane (see EvaluateTruss for the closed form).
+template <int i, int j>
+[[gnu::always_inline]] inline void TangentEntry(TrussBlock* __restrict b,
+                                                                               const TangentScratch* __restrict t,
+                                                                               double fx, double fv, double m) {
+  constexpr int q = i + 3 * j;
+  constexpr double kI = i == j ? 1.0 : 0.0;
+  const double v_scale = 0.25 * fv;
+  const double m_scale = 0.5 * m;
+  for (int l = 0; l < kL; ++l) {
+    const double Eij = t->e[i][l] * t->e[j][l];
+    const double Pij = kI - Eij;
+    // Kax = (EA/L0) E + (N/l) P [+ (c/(L0 l)) e (P dv)^T],  Cax = (c/L0) E; both 0 when slack.
+    const double kax_el = t->kax_e[l] * Eij + t->kax_p[l] * Pij;
+    const double kax_d = kax_el + (t->kax_c[l] * t->e[i][l]) * t->Pdv[j][l];
+    const std::uint64_t damping = t->damping[l];
+    const double kax = Select(t->slack[l], 0.0, Select(damping, kax_d, kax_el));
+    const double cax_d = t->cax_e[l] * Eij;
+    const double cax = Select(damping, cax_d, 0.0);
+    // dF/du_r and dF/de P, the w w^T terms where |w| > 0. (Every candidate is computed before the
+    // selects, so that they need no speculation of arithmetic: the loop if-converts to blends.)
+    const double urn_norm = t->urn_norm[l];
+    const double ww = (t->urn[i][l] * t->urn[j][l]) / urn_norm;
+    const double dfdur0 = t->dfdur_e[l] * Eij;
+    const double dfde0 = t->e[i][l] * t->u_e[j][l] + t->c2[l] * Pij;
+    const double dfdur_w = dfdur0 + t->drag_n[l] * (urn_norm * Pij + ww);
+    const double dfde_w = dfde0 - t->drag_n_s[l] * ww;
+    const double dfdur = Select(t->has_w[l], dfdur_w, dfdur0);
+    const double dfde = Select(t->has_w[l], dfde_w, dfde0);
+    const double S = t->s_scale[l] * dfde;
+    const double V = v_scale * dfdur;
+    const double I1 = t->hi[l] * (t->e[i][l] * t->pa1[j][l] + t->e_a1[l] * Pij);
+    const double I2 = t->hi[l] * (t->e[i][l] * t->pa2[j][l] + t->e_a2[l] * Pij);
+    const double M = m_scale * (t->mass[l] * kI + t->added_n[l] * Pij + t->added_t[l] * Eij);
+    const double K = fx * kax, C = fv * cax;
+    const double A1 = S - K + I1;
+    const double A2 = S + K + I2;
+    b->k00[q][l] = -A1 + C + V + M;
+    b->k01[q][l] = A1 - C + V;
+    b->k10[q][l] = -A2 - C + V;
+    b->k11[q][l] = A2 + C + V + M;
+  }
+}
+
+template <bool kTangent>
+[[gnu::always_inline]] inline void BlockBody(TrussBlock* b, const TangentWeights* w) {
+  if constexpr (!kTangent) {
+    ResidualPass<false>(b, nullptr, 0.0, 0.0);
+  } else {
+    TangentScratch t;
+    const double fx = w->force_x, fv = w->force_v, ix = w->inertia_x, m = w->mass;
+    ResidualPass<true>(b, &t, fx, ix);
+    TangentEntry<0, 0>(b, &t, fx, fv, m);
+    TangentEntry<1, 0>(b, &t, fx, fv, m);
+    TangentEntry<2, 0>(b, &t, fx, fv, m);
+    TangentEntry<0, 1>(b, &t, fx, fv, m);
+    TangentEntry<1, 1>(b, &t, fx, fv, m);
+    TangentEntry<2, 1>(b, &t, fx, fv, m);
+    TangentEntry<0, 2>(b, &t, fx, fv, m);
+    TangentEntry<1, 2>(b, &t, fx, fv, m);
+    TangentEntry<2, 2>(b, &t, fx, fv, m);
+  }
+}
+
+void BlockBaseline(TrussBlock* b, const TangentWeights* w) {
+  if (w != nullptr)
+    BlockBody<true>(b, w);
+  else
+    BlockBody<false>(b, w);
+}
+#if defined(__x86_64__) && defined(__GNUC__)
+#define FPS_TRUSS_X86_VARIANTS 1
+[[gnu::target("avx2")]] void BlockAvx2(TrussBlock* b, const TangentWeights* w) {
+  if (w != nullptr)
+    BlockBody<true>(b, w);
+  else
+    BlockBody<false>(b, w);
+}
+[[gnu::target("avx512f")]] void BlockAvx512(TrussBlock* b, const TangentWeights* w) {
+  if (w != nullptr)
+    BlockBody<true>(b, w);
+  else
+    BlockBody<false>(b, w);
+}
+#endif
+
+}  // namespace
+
+void EvaluateTrussBlock(TrussBlock* block, const TangentWeights* w) {
+#ifdef FPS_TRUSS_X86_VARIANTS
+  switch (ActiveVectorIsa()) {
+    case VectorIsa::kAvx512: return BlockAvx512(block, w);
+    case VectorIsa::kAvx2: return BlockAvx2(block, w);
+    case VectorIsa::kBaseline: break;
+  }
+#endif
+  BlockBaseline(block, w);
 }
 
 }  // namespace fps::engine

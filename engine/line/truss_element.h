@@ -40,6 +40,32 @@ struct TrussTangent {
   Mat3 k[2][2];
 };
 
+// kTrussLanes elements side by side (structure of arrays: lane l of every array is element l of the
+// block), for EvaluateTrussBlock. LineSolver packs its elements into blocks of this many.
+inline constexpr int kTrussLanes = 8;
+struct alignas(64) TrussBlock {
+  template <int N>
+  using Lanes = double[N][kTrussLanes];
+  // Inputs: ElementProps (cable = 1 where the no-compression clip applies: !compression and not
+  // allow_compression, else 0) and TrussKinematics, component k of a vector in row k.
+  double L0[kTrussLanes], EA[kTrussLanes], c_axial[kTrussLanes], mass[kTrussLanes], wet_weight[kTrussLanes],
+      drag_n[kTrussLanes], drag_t[kTrussLanes], added_n[kTrussLanes], added_t[kTrussLanes],
+      displaced[kTrussLanes], cable[kTrussLanes];
+  Lanes<3> x1, x2, v1, v2, a1, a2, uf1, uf2, af1, af2;
+  // Outputs: TrussResult, and the tangent blocks k00, k01, k10, k11 (entry (i, j) in row i + 3 j).
+  Lanes<3> g1, g2, i1, i2;
+  double tension[kTrussLanes], strain[kTrussLanes];
+  Lanes<9> k00, k01, k10, k11;
+};
+
+// EvaluateTruss on every lane of the block (w == nullptr: the residual outputs only), vectorised
+// across the lanes. Each lane goes through exactly the IEEE operations of EvaluateTruss on its
+// element, in the same order (-ffp-contract=off: no fused multiply-adds), so every lane's outputs
+// are EvaluateTruss's bits, for every instruction set it is compiled for (baseline, AVX2, AVX-512F:
+// the one the Airy kernels use, airy_kernels.h ActiveVectorIsa; tests/truss_kernel_test.cc).
+// Lanes hold any finite element (fill unused ones with a copy of a used one). No allocation.
+void EvaluateTrussBlock(TrussBlock* block, const TangentWeights* w);
+
 // Evaluates the element's contributions; when tangent != nullptr also its weighted tangent.
 // Drag and fluid inertia use the element-midpoint relative kinematics (mean of the node values),
 // split into normal and axial parts with the element's current unit vector e:
