@@ -566,7 +566,7 @@ NewtonNorms StrongCoupling::Norms(const Eigen::VectorXd& r, const Eigen::VectorX
   // O(DOFs) of trivial work: a plain loop (a parallel phase would cost more than it saves).
   for (int i : local_)
     norms_[i] = SegmentNorms(r.data() + offset_[i], dx != nullptr ? dx->data() + offset_[i] : nullptr,
-                             lines_[i]->num_dofs());
+                             line_dofs(i));
   if (reduction_ != nullptr)
     Exchange(
         4, [&](int i, double* x) { std::copy(norms_[i].begin(), norms_[i].end(), x); },
@@ -593,7 +593,7 @@ NewtonNorms StrongCoupling::Norms(const Eigen::VectorXd& r, const Eigen::VectorX
 
 bool StrongCoupling::AllFinite(const Eigen::VectorXd& x) {
   // norms_[i][0] as the scratch flag of line i (Norms overwrites it before any use).
-  for (int i : local_) norms_[i][0] = x.segment(offset_[i], lines_[i]->num_dofs()).allFinite() ? 1.0 : 0.0;
+  for (int i : local_) norms_[i][0] = x.segment(offset_[i], line_dofs(i)).allFinite() ? 1.0 : 0.0;
   if (reduction_ != nullptr)
     Exchange(
         1, [&](int i, double* s) { s[0] = norms_[i][0]; }, [&](int i, const double* s) { norms_[i][0] = s[0]; });
