@@ -73,6 +73,7 @@ FloatingSystem::FloatingSystem(const Scenario& sc, ParallelRunner* runner) : sce
   for (auto* v : {&profile_scratch_.s_m, &profile_scratch_.tension_N, &profile_scratch_.curvature_1_m,
                   &profile_scratch_.moment_Nm})
     v->reserve(max_nodes);
+  profile_scratch_.x_m.reserve(max_nodes);
   if (h.mass_balance) BalanceMass();
   hull_ = BuildHull(scenario_, *fluid_);
   const bool stc = coupling() == CouplingKind::kStcGlobal || coupling() == CouplingKind::kStcCondensed;
@@ -579,7 +580,7 @@ void FloatingSystem::SampleChannels(double* out) const {
 }
 
 void FloatingSystem::SampleProfile(int i, LineProfile* out) const {
-  SampleLineProfile(line_model(i), line_tensions(i), frames_[i].get(), out);
+  SampleLineProfile(line_model(i), line_positions(i), line_tensions(i), frames_[i].get(), out);
 }
 
 void FloatingSystem::UpdateEnvelopes() {

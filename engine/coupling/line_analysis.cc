@@ -19,9 +19,11 @@ LineEnvelope MakeLineEnvelope(const std::vector<double>& s0_m) {
   return env;
 }
 
-void SampleLineProfile(const LineModel& m, const std::vector<double>& T, const FrameLineSolver* f, LineProfile* out) {
+void SampleLineProfile(const LineModel& m, const std::vector<Vec3>& x, const std::vector<double>& T,
+                       const FrameLineSolver* f, LineProfile* out) {
   const int nn = m.num_nodes();
   out->s_m.assign(m.s0_m.begin(), m.s0_m.end());
+  out->x_m.assign(x.begin(), x.begin() + nn);
   out->tension_N.resize(nn);
   out->curvature_1_m.assign(nn, 0.0);
   out->moment_Nm.assign(nn, 0.0);
@@ -82,11 +84,12 @@ LineAnalysis::LineAnalysis(const Scenario& sc) : scenario_(sc) {
   for (const auto& b : built_) max_nodes = std::max<std::size_t>(max_nodes, b->model.num_nodes());
   for (auto* v : {&scratch_.s_m, &scratch_.tension_N, &scratch_.curvature_1_m, &scratch_.moment_Nm})
     v->reserve(max_nodes);
+  scratch_.x_m.reserve(max_nodes);
 }
 
 void LineAnalysis::SampleProfile(int i, LineProfile* out) const {
-  SampleLineProfile(built_[i]->model, is_frame(i) ? frames_[i]->tensions() : solvers_[i]->tensions(),
-                    frames_[i].get(), out);
+  SampleLineProfile(built_[i]->model, is_frame(i) ? frames_[i]->positions() : solvers_[i]->positions(),
+                    is_frame(i) ? frames_[i]->tensions() : solvers_[i]->tensions(), frames_[i].get(), out);
 }
 
 void LineAnalysis::UpdateEnvelopes() {

@@ -28,11 +28,12 @@ struct LineStaticsReport {
   int num_nodes = 0;
 };
 
-// Quantities along one line at one instant, per node (anchor first): effective tension (mean of the
-// adjacent elements'), and for frame lines the bending curvature and moment magnitudes (0 on truss
+// Quantities along one line at one instant, per node (anchor first): global position, effective
+// tension (mean of the adjacent elements'), and for frame lines the bending curvature and moment magnitudes (0 on truss
 // lines and at truss-only nodes).
 struct LineProfile {
   std::vector<double> s_m;             // unstretched arclength from the anchor
+  std::vector<Vec3> x_m;               // node position, global frame
   std::vector<double> tension_N;
   std::vector<double> curvature_1_m;
   std::vector<double> moment_Nm;
@@ -49,11 +50,11 @@ struct LineEnvelope {
 // The building blocks LineAnalysis and FloatingSystem share. An envelope for a line with these node
 // arclengths and no sample yet (tension min +inf, max -inf, curvature and moment max 0).
 LineEnvelope MakeLineEnvelope(const std::vector<double>& s0_m);
-// The profile of a line from its per-element tensions and, for a frame line (frame != nullptr), its
+// The profile of a line from its node positions, its per-element tensions and, for a frame line (frame != nullptr), its
 // nodal curvature and moment vectors (magnitudes). out is resized to the node count (no allocation
 // when it already has that size or the capacity).
-void SampleLineProfile(const LineModel& model, const std::vector<double>& tensions, const FrameLineSolver* frame,
-                       LineProfile* out);
+void SampleLineProfile(const LineModel& model, const std::vector<Vec3>& positions, const std::vector<double>& tensions,
+                       const FrameLineSolver* frame, LineProfile* out);
 // Folds one profile into the envelope (same node count). No allocation.
 void FoldIntoEnvelope(const LineProfile& p, LineEnvelope* e);
 

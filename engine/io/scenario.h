@@ -205,6 +205,9 @@ struct LineSpec {
   LineEndKind anchor_end = LineEndKind::kPinned;
   LineEndKind top_end = LineEndKind::kClamped;
   double top_rotational_stiffness_Nm_rad = 0.0;
+  // Write profile_<line>.csv (position, tension, curvature, moment at every node, every output sample)
+  // and envelope_<line>.csv. Default (resolved by the loader): on for frame lines, off for trusses.
+  bool profile = false;
   SourceRef source;
 };
 

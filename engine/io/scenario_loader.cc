@@ -537,6 +537,8 @@ class Loader {
         const LineTypeSpec* t = s_.FindLineType(seg.type);
         frame = frame || (t != nullptr && t->element == LineElementKind::kFrame);
       }
+      line.profile = frame;
+      l.ReadBool("profile", line.profile);
       for (const char* key : {"anchor_end", "top_end", "top_rotational_stiffness_Nm_rad"})
         if (!frame && l.Has(key))
           sink_.Add(l.PathOf(key), l.MarkOf(key), "only for lines with a frame segment (element: frame)");
@@ -935,6 +937,7 @@ std::string ExpandedScenarioYaml(const Scenario& s) {
     o << "    touchdown_refinement: {length_m: " << Num(l.touchdown_refinement.length_m)
       << ", element_length_m: " << Num(l.touchdown_refinement.element_length_m) << "}\n";
     if (l.dt_s > 0.0) o << "    dt_s: " << Num(l.dt_s) << "\n";
+    o << "    profile: " << (l.profile ? "true" : "false") << "\n";
     bool frame = false;
     for (const auto& g : l.segments) {
       const LineTypeSpec* t = s.FindLineType(g.type);

@@ -61,7 +61,8 @@ Commands:
                                        (2 std) over the whole run and over the statistics window;
                                        run information
                scenario.expanded.yaml  the scenario with every default filled in
-               profile_<line>.csv      frame lines: tension, curvature and bending moment along the
+               profile_<line>.csv      lines with profile: true (frame lines by default): node
+                                       positions, tension, curvature and bending moment along the
                                        line at every output sample; envelope_<line>.csv: their
                                        max/min per node at the end (listed in summary.json)
              Files are written as *.part, flushed as the run goes, and renamed when it ends; a run
@@ -322,16 +323,9 @@ int CmdRun(const Args& a) {
   // Row: time, the channels, the step's Newton iterations (not a statistics channel).
   RunReport report(channels, window);
   std::vector<double> row(columns.size(), 0.0);
-  // Frame lines: profiles along the line at every output sample, envelopes at the end.
-  std::vector<int> frame_lines, frame_nodes;
-  std::vector<std::string> frame_names;
-  for (int i = 0; i < an->num_lines(); ++i)
-    if (an->is_frame(i)) {
-      frame_lines.push_back(i);
-      frame_names.push_back(an->line_name(i));
-      frame_nodes.push_back(an->built(i).model.num_nodes());
-    }
-  LineProfileFiles profiles(out, frame_lines, frame_names, frame_nodes);
+  // Lines with `profile: true` (frame lines by default): profiles along the line at every output
+  // sample, envelopes at the end.
+  LineProfileFiles profiles(out, sc, [&](int i) { return an->built(i).model.num_nodes(); });
   engine::LineProfile profile;
   auto sample = [&](double t, long iters) {
     row[0] = t;
@@ -340,8 +334,8 @@ int CmdRun(const Args& a) {
     report.Add(t, row.data() + 1);
     out.AppendRow(row);
     an->UpdateEnvelopes();
-    for (std::size_t k = 0; k < frame_lines.size(); ++k) {
-      an->SampleProfile(frame_lines[k], &profile);
+    for (std::size_t k = 0; k < profiles.lines().size(); ++k) {
+      an->SampleProfile(profiles.lines()[k], &profile);
       profiles.Write(static_cast<int>(k), t, profile);
     }
   };
@@ -403,14 +397,14 @@ int CmdRun(const Args& a) {
     j.EndObject();
   };
   std::vector<const engine::LineEnvelope*> envelopes;
-  for (int i : frame_lines) envelopes.push_back(&an->envelope(i));
+  for (int i : profiles.lines()) envelopes.push_back(&an->envelope(i));
   profiles.WriteEnvelopes(envelopes);
   info.extra_outputs = profiles.files();
   auto sections = [&](JsonWriter& j) {
     j.Key("statics").BeginArray();
     for (const auto& r : statics) WriteStaticsJson(j, r);
     j.EndArray();
-    if (!frame_lines.empty()) profiles.Summary(j);
+    if (!profiles.lines().empty()) profiles.Summary(j);
   };
   return FinishRun(out, report, info, run_fields, sections);
 }

@@ -141,16 +141,9 @@ int RunCoupled(const engine::Scenario& sc, const CoupledRunOptions& o) {
 
   RunReport report(channels, o.stats_window);
   std::vector<double> row(columns.size(), 0.0);
-  // Frame lines: profiles along the line at every output sample, envelopes at the end.
-  std::vector<int> frame_lines, frame_nodes;
-  std::vector<std::string> frame_names;
-  for (int i = 0; i < sys->num_lines(); ++i)
-    if (sys->is_frame(i)) {
-      frame_lines.push_back(i);
-      frame_names.push_back(sys->line_name(i));
-      frame_nodes.push_back(sys->line_model(i).num_nodes());
-    }
-  LineProfileFiles profiles(out, frame_lines, frame_names, frame_nodes);
+  // Lines with `profile: true` (frame lines by default): profiles along the line at every output
+  // sample, envelopes at the end.
+  LineProfileFiles profiles(out, sc, [&](int i) { return sys->line_model(i).num_nodes(); });
   engine::LineProfile profile;
   auto sample = [&](double t) {
     row[0] = t;
@@ -158,8 +151,8 @@ int RunCoupled(const engine::Scenario& sc, const CoupledRunOptions& o) {
     report.Add(t, row.data() + 1);
     out.AppendRow(row);
     sys->UpdateEnvelopes();
-    for (std::size_t k = 0; k < frame_lines.size(); ++k) {
-      sys->SampleProfile(frame_lines[k], &profile);
+    for (std::size_t k = 0; k < profiles.lines().size(); ++k) {
+      sys->SampleProfile(profiles.lines()[k], &profile);
       profiles.Write(static_cast<int>(k), t, profile);
     }
   };
@@ -220,12 +213,12 @@ int RunCoupled(const engine::Scenario& sc, const CoupledRunOptions& o) {
     j.EndObject();
   };
   std::vector<const engine::LineEnvelope*> envelopes;
-  for (int i : frame_lines) envelopes.push_back(&sys->envelope(i));
+  for (int i : profiles.lines()) envelopes.push_back(&sys->envelope(i));
   profiles.WriteEnvelopes(envelopes);
   info.extra_outputs = profiles.files();
   auto sections = [&](JsonWriter& j) {
     if (st) WriteStatics(j, *st);
-    if (!frame_lines.empty()) profiles.Summary(j);
+    if (!profiles.lines().empty()) profiles.Summary(j);
   };
   if (trace) {
     trace->Flush(*recorder);

@@ -188,6 +188,7 @@ void ProgressLine::Clear() {
 }
 
 namespace {
+constexpr int kProfileColumns = 9;  // the header written by LineProfileFiles' constructor
 std::string FileSafe(const std::string& name) {
   std::string s = name;
   for (char& c : s)
@@ -196,31 +197,39 @@ std::string FileSafe(const std::string& name) {
 }
 }  // namespace
 
-LineProfileFiles::LineProfileFiles(engine::RunOutput& out, std::vector<int> lines, std::vector<std::string> names,
-                                   const std::vector<int>& num_nodes)
-    : lines_(std::move(lines)), names_(std::move(names)) {
+LineProfileFiles::LineProfileFiles(engine::RunOutput& out, const engine::Scenario& sc,
+                                   const std::function<int(int)>& num_nodes) {
+  for (std::size_t i = 0; i < sc.lines.size(); ++i)
+    if (sc.lines[i].profile) {
+      lines_.push_back(static_cast<int>(i));
+      names_.push_back(sc.lines[i].name);
+    }
   int max_nodes = 0;
   for (std::size_t k = 0; k < lines_.size(); ++k) {
     profile_files_.push_back("profile_" + FileSafe(names_[k]) + ".csv");
     envelope_files_.push_back("envelope_" + FileSafe(names_[k]) + ".csv");
     handles_.push_back(out.OpenCsv(profile_files_.back(),
-                                   {"time_s", "node", "s_m", "tension_N", "curvature_1_m", "moment_Nm"}));
-    max_nodes = std::max(max_nodes, num_nodes[k]);
+                                   {"time_s", "node", "s_m", "x_m", "y_m", "z_m", "tension_N", "curvature_1_m",
+                                    "moment_Nm"}));
+    max_nodes = std::max(max_nodes, num_nodes(lines_[k]));
   }
-  rows_.assign(static_cast<std::size_t>(6 * max_nodes), 0.0);
+  rows_.assign(static_cast<std::size_t>(kProfileColumns * max_nodes), 0.0);
   out_ = &out;
 }
 
 void LineProfileFiles::Write(int k, double t_s, const engine::LineProfile& p) {
   const int nn = static_cast<int>(p.s_m.size());
   for (int j = 0; j < nn; ++j) {
-    double* r = rows_.data() + 6 * j;
+    double* r = rows_.data() + kProfileColumns * j;
     r[0] = t_s;
     r[1] = j;
     r[2] = p.s_m[j];
-    r[3] = p.tension_N[j];
-    r[4] = p.curvature_1_m[j];
-    r[5] = p.moment_Nm[j];
+    r[3] = p.x_m[j].x();
+    r[4] = p.x_m[j].y();
+    r[5] = p.x_m[j].z();
+    r[6] = p.tension_N[j];
+    r[7] = p.curvature_1_m[j];
+    r[8] = p.moment_Nm[j];
   }
   out_->AppendRows(handles_[k], rows_.data(), nn);
 }

@@ -68,10 +68,9 @@ struct RunInfo {
 // <line> is the line's name with characters other than letters, digits, '-', '_' and '.' as '_'.
 class LineProfileFiles {
  public:
-  // Opens one profile file per line of `lines` (indices into the run's lines; names[k] and
-  // num_nodes[k] for lines[k]).
-  LineProfileFiles(engine::RunOutput& out, std::vector<int> lines, std::vector<std::string> names,
-                   const std::vector<int>& num_nodes);
+  // Opens one profile file per line of the scenario with `profile: true` (line i of the run is
+  // sc.lines[i]; num_nodes(i) is its node count).
+  LineProfileFiles(engine::RunOutput& out, const engine::Scenario& sc, const std::function<int(int)>& num_nodes);
   const std::vector<int>& lines() const { return lines_; }
   // Appends line k's (= lines()[k]) profile at t_s. No allocation.
   void Write(int k, double t_s, const engine::LineProfile& p);
