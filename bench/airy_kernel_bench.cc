@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "engine/environment/airy_kernels.h"
+#include "engine/environment/kinematics_time_grid.h"
 #include "engine/environment/ocean.h"
 
 namespace fps::engine {
@@ -55,6 +56,31 @@ void BM_AiryLine(benchmark::State& state, double tolerance, VectorIsa isa) {
       benchmark::Counter(work, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
   SetVectorIsa(best);
 }
+
+// The same line's kinematics on a time grid (KinematicsTimeGrid, environment.waves.
+// kinematics_interval_s): one step of dt = 0.01 s per iteration, so an iteration averages one
+// sampling pass (SampleWaves with the time derivatives) per interval / dt steps plus the per-step
+// Hermite and current; interval 0 is the per-step Kinematics above. The points are held still.
+void BM_AiryLineTimeGrid(benchmark::State& state, double interval_s) {
+  const Ocean ocean(CaseStudySea(1e-6));
+  const std::vector<Vec3> p = RiserPoints();
+  const std::vector<Vec3> v(p.size(), Vec3::Zero());
+  std::vector<Vec3> u(p.size()), a(p.size());
+  KinematicsTimeGrid grid(interval_s, p.size());
+  double t = 700.0;
+  for (auto _ : state) {
+    grid.Evaluate(ocean, p, v, t, 0.0, false, u, a);
+    benchmark::DoNotOptimize(u.data());
+    benchmark::ClobberMemory();
+    t += 0.01;
+  }
+  const double work = static_cast<double>(p.size()) * ocean.waves().components().size();
+  state.counters["per_point_component"] =
+      benchmark::Counter(work, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+}
+BENCHMARK_CAPTURE(BM_AiryLineTimeGrid, interval_0_01, 0.01);  // every step: the sampling pass's own cost
+BENCHMARK_CAPTURE(BM_AiryLineTimeGrid, interval_0_05, 0.05);
+BENCHMARK_CAPTURE(BM_AiryLineTimeGrid, interval_0_1, 0.1);
 
 BENCHMARK_CAPTURE(BM_AiryLine, exact, 0.0, VectorIsa::kBaseline);
 BENCHMARK_CAPTURE(BM_AiryLine, fast_baseline, 1e-6, VectorIsa::kBaseline);

@@ -91,6 +91,68 @@ constexpr double kNegligibleExponent = 37.5;
   }
 }
 
+[[gnu::always_inline]] inline void DepthRateBody(const AirySoa& soa, std::size_t m,
+                                                 const double* __restrict cs,
+                                                 const double* __restrict sn, double ze, double zeta,
+                                                 double zdot, double* __restrict scratch,
+                                                 double out[12]) {
+  const double* __restrict k = soa.k.data();
+  const double* __restrict om = soa.omega.data();
+  const double* __restrict inv = soa.inv_one_minus_e2kh.data();
+  const double* __restrict e2 = soa.e_minus_2kh.data();
+  const double* __restrict a1 = soa.a_omega.data();
+  const double* __restrict a2 = soa.a_omega2.data();
+  double* __restrict cc = scratch;      // C
+  double* __restrict ss = scratch + m;  // S
+  for (std::size_t j = 0; j < m; ++j) {  // C and S exactly as DepthBody
+    const double e_kz = FastExpNonPositive(k[j] * ze);
+    const double ekz = e_kz * inv[j];
+    const double x2 = 2.0 * k[j] * zeta;
+    const double sq = e_kz * e_kz;
+    const double em = (x2 < kNegligibleExponent && sq > 0.0) ? e2[j] / sq - 1.0 : -1.0;
+    cc[j] = ekz * (2.0 + em);
+    ss[j] = ekz * (-em);
+  }
+  const double* __restrict cd = soa.cos_dir.data();
+  const double* __restrict sd = soa.sin_dir.data();
+  // The products of the header's table, summed at once into lane partial sums kept in separate
+  // arrays (so that they stay in vector registers); horizontal ones times the direction.
+  double s0[kL] = {}, s1[kL] = {}, s2[kL] = {}, s3[kL] = {}, s4[kL] = {}, s5[kL] = {};
+  double s6[kL] = {}, s7[kL] = {}, s8[kL] = {}, s9[kL] = {}, s10[kL] = {}, s11[kL] = {};
+  for (std::size_t j0 = 0; j0 < m; j0 += kL) {
+    for (std::size_t l = 0; l < kL; ++l) {
+      const std::size_t j = j0 + l;
+      const double C = cc[j], S = ss[j];
+      const double c = cs[j], s = sn[j];
+      const double a3 = a2[j] * om[j];  // a ω³
+      const double kzd = zdot * k[j];   // ż' k
+      const double uh = a1[j] * C * c, ah = a2[j] * C * s;
+      const double uw = a1[j] * S * s, aw = -(a2[j] * S * c);
+      const double duh = ah + kzd * (a1[j] * S * c);
+      const double duw = aw + kzd * (a1[j] * C * s);
+      const double dah = kzd * (a2[j] * S * s) - a3 * C * c;
+      const double daw = -(a3 * S * s) - kzd * (a2[j] * C * c);
+      s0[l] += uh * cd[j];
+      s1[l] += uh * sd[j];
+      s2[l] += uw;
+      s3[l] += ah * cd[j];
+      s4[l] += ah * sd[j];
+      s5[l] += aw;
+      s6[l] += duh * cd[j];
+      s7[l] += duh * sd[j];
+      s8[l] += duw;
+      s9[l] += dah * cd[j];
+      s10[l] += dah * sd[j];
+      s11[l] += daw;
+    }
+  }
+  const double* acc[12] = {s0, s1, s2, s3, s4, s5, s6, s7, s8, s9, s10, s11};
+  for (int q = 0; q < 12; ++q) {
+    out[q] = 0.0;
+    for (std::size_t l = 0; l < kL; ++l) out[q] += acc[q][l];
+  }
+}
+
 using PhasesFn = double (*)(const AirySoa&, double, double, double, double*, double*);
 using DepthFn = void (*)(const AirySoa&, std::size_t, const double*, const double*, double, double,
                          double*, double*);
@@ -103,8 +165,23 @@ void DepthBaseline(const AirySoa& s, std::size_t m, const double* c, const doubl
   DepthBody(s, m, c, n, ze, zeta, w, o);
 }
 
+void DepthRateBaseline(const AirySoa& s, std::size_t m, const double* c, const double* n, double ze,
+                       double zeta, double zd, double* w, double* o) {
+  DepthRateBody(s, m, c, n, ze, zeta, zd, w, o);
+}
+
 #if defined(__x86_64__) && defined(__GNUC__)
 #define FPS_HAVE_X86_VARIANTS 1
+[[gnu::target("avx2")]] void DepthRateAvx2(const AirySoa& s, std::size_t m, const double* c,
+                                           const double* n, double ze, double zeta, double zd,
+                                           double* w, double* o) {
+  DepthRateBody(s, m, c, n, ze, zeta, zd, w, o);
+}
+[[gnu::target("avx512f")]] void DepthRateAvx512(const AirySoa& s, std::size_t m, const double* c,
+                                                const double* n, double ze, double zeta, double zd,
+                                                double* w, double* o) {
+  DepthRateBody(s, m, c, n, ze, zeta, zd, w, o);
+}
 [[gnu::target("avx2")]] double PhasesAvx2(const AirySoa& s, double x, double y, double t, double* c,
                                           double* n) {
   return PhasesBody(s, x, y, t, c, n);
@@ -204,6 +281,31 @@ void AiryDepthSums(const AirySoa& soa, std::size_t m, const double* cos_th, cons
   }
 #endif
   DepthBaseline(soa, m, cos_th, sin_th, ze, zeta, scratch, out);
+}
+
+double AiryElevationRate(const AirySoa& soa, const double* sin_th) {
+  const double* a1 = soa.a_omega.data();
+  double acc[kL] = {};
+  for (std::size_t j0 = 0; j0 < soa.count; j0 += kL)
+    for (std::size_t l = 0; l < kL; ++l) acc[l] += a1[j0 + l] * sin_th[j0 + l];
+  double r = 0.0;
+  for (std::size_t l = 0; l < kL; ++l) r += acc[l];
+  return r;
+}
+
+void AiryDepthRateSums(const AirySoa& soa, std::size_t m, const double* cos_th, const double* sin_th,
+                       double ze, double zeta, double zdot, double* scratch, double out[12]) {
+#ifdef FPS_HAVE_X86_VARIANTS
+  switch (ActiveVectorIsa()) {
+    case VectorIsa::kAvx512:
+      return DepthRateAvx512(soa, m, cos_th, sin_th, ze, zeta, zdot, scratch, out);
+    case VectorIsa::kAvx2:
+      return DepthRateAvx2(soa, m, cos_th, sin_th, ze, zeta, zdot, scratch, out);
+    case VectorIsa::kBaseline:
+      break;
+  }
+#endif
+  DepthRateBaseline(soa, m, cos_th, sin_th, ze, zeta, zdot, scratch, out);
 }
 
 }  // namespace fps::engine

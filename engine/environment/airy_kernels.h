@@ -15,6 +15,8 @@ namespace fps::engine {
 inline constexpr std::size_t kAiryLanes = 8;
 // Doubles of workspace per padded component: cos, sin and the depth loop's four scratch arrays.
 inline constexpr std::size_t kAiryWorkspacePerComponent = 6;
+// The same for the sums with time derivatives (AiryDepthRateSums): cos, sin, C and S.
+inline constexpr std::size_t kAiryRateWorkspacePerComponent = 4;
 
 struct AirySoa {
   std::size_t count = 0;  // padded to a multiple of kAiryLanes
@@ -46,5 +48,23 @@ double AiryPhasesAndElevation(const AirySoa& soa, double x, double y, double t, 
 // 4 m doubles.
 void AiryDepthSums(const AirySoa& soa, std::size_t m, const double* cos_th, const double* sin_th,
                    double ze, double zeta, double* scratch, double out[6]);
+
+// Σ_j a_j ω_j sin θ_j over all soa.count components (the unscaled ∂η/∂t, since θ = ... - ω t),
+// kept in kAiryLanes partial sums added in a fixed order.
+double AiryElevationRate(const AirySoa& soa, const double* sin_th);
+
+// AiryDepthSums with the time derivatives at the fixed point, for interpolation in time
+// (AiryWaves::SampleAt). zdot = dz'/dt, the rate of the evaluation depth (non-zero only under
+// Wheeler stretching, where z' follows η). With ∂_t cos θ = ω sin θ, ∂_t sin θ = -ω cos θ,
+// ∂C/∂z' = k S, ∂S/∂z' = k C, per component (direction d = (cos b, sin b) on the horizontal ones):
+//   u_h = a ω C cos θ                  u_w = a ω S sin θ
+//   a_h = a ω² C sin θ                 a_w = -a ω² S cos θ
+//   du_h/dt = a_h + ż' k a ω S cos θ    du_w/dt = a_w + ż' k a ω C sin θ
+//   da_h/dt = -a ω³ C cos θ + ż' k a ω² S sin θ
+//   da_w/dt = -a ω³ S sin θ - ż' k a ω² C cos θ
+// out[0..2] = Σ u, out[3..5] = Σ a, out[6..8] = Σ du/dt, out[9..11] = Σ da/dt (x, y, z each).
+// With zdot = 0, out[6..8] equal out[3..5] bit for bit. scratch holds 2 m doubles.
+void AiryDepthRateSums(const AirySoa& soa, std::size_t m, const double* cos_th, const double* sin_th,
+                       double ze, double zeta, double zdot, double* scratch, double out[12]);
 
 }  // namespace fps::engine

@@ -339,6 +339,75 @@ WavePoint AiryWaves::AtPointFast(const Vec3& p, double t_s, double scale, Worksp
   return out;
 }
 
+WaveSample AiryWaves::SampleAt(const Vec3& p, double t_s, double scale, double scale_rate,
+                               std::span<double> storage) const {
+  WaveSample out;
+  const double z = p.z();
+  if (z <= WaveZoneBottom(scale)) {  // below the wave zone: as AtPointFast
+    out.eta_known = false;
+    return out;
+  }
+  const std::size_t m = soa_.count;
+  FPS_DEMAND(storage.size() >= kRateWorkspacePerComponent * m,
+             "rate workspace " << storage.size() << " < " << kRateWorkspacePerComponent * m);
+  double* cs = storage.data();
+  double* sn = cs + m;
+  const double eta0 = AiryPhasesAndElevation(soa_, p.x(), p.y(), t_s, cs, sn);  // unscaled
+  const double eta0_dot = AiryElevationRate(soa_, sn);
+  const double eta = scale * eta0;
+  const double eta_dot = scale_rate * eta0 + scale * eta0_dot;
+  out.eta_m = eta;
+  out.deta_dt = eta_dot;
+  if (z > eta) return out;  // dry
+  if (components_.empty() || (scale == 0.0 && scale_rate == 0.0)) return out;
+
+  bool extrapolate = false;
+  const double ze = EvaluationDepth(z, eta, &extrapolate);
+  double sums[12] = {};
+  if (extrapolate) {
+    // C = coth kh + k z, S = 1 + k z coth kh at the fixed z > 0: no z' motion (see AtPointFast).
+    for (std::size_t j = 0; j < m; ++j) {
+      const double C = soa_.coth_kh[j] + soa_.k[j] * z;
+      const double S = 1.0 + soa_.k[j] * z * soa_.coth_kh[j];
+      const double c = cs[j], s = sn[j];
+      const double a3 = soa_.a_omega2[j] * soa_.omega[j];
+      const double uh = soa_.a_omega[j] * C * c;
+      const double ah = soa_.a_omega2[j] * C * s;
+      const double dah = -(a3 * C * c);
+      const double aw = -(soa_.a_omega2[j] * S * c);
+      sums[0] += uh * soa_.cos_dir[j];
+      sums[1] += uh * soa_.sin_dir[j];
+      sums[2] += soa_.a_omega[j] * S * s;
+      sums[3] += ah * soa_.cos_dir[j];
+      sums[4] += ah * soa_.sin_dir[j];
+      sums[5] += aw;
+      sums[6] += ah * soa_.cos_dir[j];
+      sums[7] += ah * soa_.sin_dir[j];
+      sums[8] += aw;
+      sums[9] += dah * soa_.cos_dir[j];
+      sums[10] += dah * soa_.sin_dir[j];
+      sums[11] -= a3 * S * s;
+    }
+  } else {
+    double zdot = 0.0;
+    if (stretching_ == Stretching::kWheeler) {
+      const double h = depth_m_, denom = h + eta;
+      const double ze_raw = denom > 0.0 ? h * (z - eta) / denom : -h;
+      if (denom > 0.0 && ze_raw < 0.0 && ze_raw > -h) zdot = -h * (h + z) * eta_dot / (denom * denom);
+    }
+    const std::size_t active = ActiveComponents(ze);
+    const std::size_t m_active = (active + kAiryLanes - 1) / kAiryLanes * kAiryLanes;
+    AiryDepthRateSums(soa_, m_active, cs, sn, ze, ze + depth_m_, zdot, sn + m, sums);
+  }
+  out.u = Vec3(scale * sums[0], scale * sums[1], scale * sums[2]);
+  out.a = Vec3(scale * sums[3], scale * sums[4], scale * sums[5]);
+  out.du_dt = Vec3(scale_rate * sums[0] + scale * sums[6], scale_rate * sums[1] + scale * sums[7],
+                   scale_rate * sums[2] + scale * sums[8]);
+  out.da_dt = Vec3(scale_rate * sums[3] + scale * sums[9], scale_rate * sums[4] + scale * sums[10],
+                   scale_rate * sums[5] + scale * sums[11]);
+  return out;
+}
+
 double AiryWaves::EvaluationDepth(double z, double eta, bool* extrapolate) const {
   const double h = depth_m_;
   // Evaluation depth z' of the linear profiles, in [-h, 0]; `extrapolate` marks 0 < z <= η under

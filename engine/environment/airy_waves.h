@@ -17,6 +17,7 @@
 
 #include "engine/core/types.h"
 #include "engine/environment/airy_kernels.h"
+#include "engine/environment/fluid_field.h"
 #include "engine/io/scenario.h"
 
 namespace fps::engine {
@@ -136,6 +137,22 @@ class AiryWaves {
   // grows once (no allocation per call once a thread has seen this many components).
   void Kinematics(std::span<const Vec3> p, double t_s, double scale, std::span<Vec3> u,
                   std::span<Vec3> a) const;
+
+  // The wave kinematics at p and t with their time derivatives at the fixed point p, for interpolation
+  // in time (WaveSample; KinematicsTimeGrid). The wave scale is r = scale with rate r' = scale_rate:
+  // u = r U, du/dt = r' U + r dU/dt, where U is the unscaled sum at the evaluation depth z'(r η) of
+  // AtPoint and dU/dt its total derivative: the local acceleration plus, under Wheeler stretching,
+  // ∂U/∂z' ż' with ż' = -h (h + z) η̇_s / (h + η_s)² (z' = h (z - η_s)/(h + η_s), η_s = r η,
+  // η̇_s = r' η + r η̇; ż' = 0 where z' is clamped to 0 or -h). Vertical stretching and
+  // extrapolation hold z' fixed, so there du/dt = a exactly. The same evaluation depth, wet test and
+  // wave-zone bottom as AtPoint; the sums are AiryDepthRateSums (vectorised, same bits for every
+  // instruction set) over the components active at z', all of them with a zero tolerance (so with
+  // tolerance 0 the values agree with AtPoint's to round-off, not bit for bit). Dry points (z > η_s)
+  // get zero kinematics and derivatives but their elevation. storage: at least
+  // kRateWorkspacePerComponent × padded_components() doubles.
+  WaveSample SampleAt(const Vec3& p, double t_s, double scale, double scale_rate,
+                      std::span<double> storage) const;
+  static constexpr std::size_t kRateWorkspacePerComponent = kAiryRateWorkspacePerComponent;
 
   // Bottom of the wave zone at this wave scale: every point at or below this z (global frame) is wet
   // and has every component negligible whatever the elevation (so AtPoint returns eta_known = false).

@@ -4,6 +4,7 @@
 // call serves a whole line. Implementations are immutable after construction and thread-safe.
 #include <span>
 
+#include "engine/core/error.h"
 #include "engine/core/types.h"
 
 namespace fps::engine {
@@ -12,6 +13,30 @@ namespace fps::engine {
 struct FieldScale {
   double waves = 1.0;
   double current = 1.0;
+};
+
+// The wave part of the kinematics at one point and time, with its time derivatives at that fixed
+// point, for interpolating in time (FluidField::SampleWaves, KinematicsTimeGrid). Everything is
+// already multiplied by the wave scale r(t), and the derivatives include the scale's rate:
+// du_dt = d/dt [r u] = r' u + r du/dt, where du/dt is the total derivative at the fixed point (the
+// local acceleration, plus the stretching's ∂u/∂z' dz'/dt when the evaluation depth moves with η).
+struct WaveSample {
+  Vec3 u = Vec3::Zero();      // m/s
+  Vec3 a = Vec3::Zero();      // m/s^2 (local acceleration, as FluidField::Kinematics gives it)
+  Vec3 du_dt = Vec3::Zero();  // m/s^2
+  Vec3 da_dt = Vec3::Zero();  // m/s^3
+  double eta_m = 0.0;         // scaled elevation above (x, y)
+  double deta_dt = 0.0;       // m/s
+  bool eta_known = true;      // false below the wave zone (see AiryWaves::WaveZoneBottom): u = a = 0
+};
+
+// The wave part of the kinematics at a point at one time, as interpolated from WaveSamples; the
+// field completes it (wet test, current) in CompleteKinematics.
+struct WaveState {
+  Vec3 u = Vec3::Zero();
+  Vec3 a = Vec3::Zero();
+  double eta_m = 0.0;
+  bool eta_known = true;  // false: the point is below the wave zone (wet, no waves)
 };
 
 class FluidField {
@@ -26,6 +51,26 @@ class FluidField {
 
   // Free-surface elevation [m] at horizontal position (x, y), time t.
   virtual double Elevation(double x_m, double y_m, double t_s, FieldScale scale) const = 0;
+
+  // --- Wave kinematics on a time grid (KinematicsTimeGrid; optional for a field) ---
+  // True when the field implements SampleWaves and CompleteKinematics.
+  virtual bool SupportsWaveSamples() const { return false; }
+  // The wave part at points p at time t under wave scale r = wave_scale, r' = wave_scale_rate
+  // (the current is steady and is added per step by CompleteKinematics). out.size() == p.size().
+  virtual void SampleWaves(std::span<const Vec3> p, double t_s, double wave_scale,
+                           double wave_scale_rate, std::span<WaveSample> out) const {
+    (void)p, (void)t_s, (void)wave_scale, (void)wave_scale_rate, (void)out;
+    FPS_DEMAND(false, "this fluid field has no wave samples");
+  }
+  // u and a at points p from their wave parts `waves` (interpolated) under `scale`, exactly as
+  // Kinematics combines them: points above waves[i].eta_m are dry (u = a = 0); wet ones get the
+  // steady current added to u. The caller's p is the point's position now (the current and the wet
+  // test use it); waves[i] was interpolated from samples taken near it.
+  virtual void CompleteKinematics(std::span<const Vec3> p, std::span<const WaveState> waves,
+                                  FieldScale scale, std::span<Vec3> u, std::span<Vec3> a) const {
+    (void)p, (void)waves, (void)scale, (void)u, (void)a;
+    FPS_DEMAND(false, "this fluid field has no wave samples");
+  }
 };
 
 // Still water: no waves, no current.
@@ -39,6 +84,17 @@ class StillWater final : public FluidField {
     }
   }
   double Elevation(double, double, double, FieldScale) const override { return 0.0; }
+  bool SupportsWaveSamples() const override { return true; }
+  void SampleWaves(std::span<const Vec3>, double, double, double, std::span<WaveSample> out) const override {
+    for (WaveSample& s : out) s = WaveSample{};
+  }
+  void CompleteKinematics(std::span<const Vec3> p, std::span<const WaveState>, FieldScale,
+                          std::span<Vec3> u, std::span<Vec3> a) const override {
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      u[i].setZero();
+      a[i].setZero();
+    }
+  }
 };
 
 }  // namespace fps::engine

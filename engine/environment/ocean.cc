@@ -48,6 +48,42 @@ void Ocean::Kinematics(std::span<const Vec3> p, double t_s, FieldScale scale, st
   }
 }
 
+void Ocean::SampleWaves(std::span<const Vec3> p, double t_s, double wave_scale, double wave_scale_rate,
+                        std::span<WaveSample> out) const {
+  FPS_DEMAND(out.size() == p.size(), "p=" << p.size() << " out=" << out.size());
+  const std::span<double> storage =
+      ThreadCosSinBuffer(AiryWaves::kRateWorkspacePerComponent * waves_.padded_components());
+  for (std::size_t i = 0; i < p.size(); ++i)
+    out[i] = waves_.SampleAt(p[i], t_s, wave_scale, wave_scale_rate, storage);
+}
+
+void Ocean::CompleteKinematics(std::span<const Vec3> p, std::span<const WaveState> waves,
+                               FieldScale scale, std::span<Vec3> u, std::span<Vec3> a) const {
+  FPS_DEMAND(waves.size() == p.size() && u.size() == p.size() && a.size() == p.size(),
+             "p=" << p.size() << " waves=" << waves.size() << " u=" << u.size() << " a=" << a.size());
+  // The second half of Kinematics, with the wave part given.
+  const bool moving = current_reference_ == CurrentReference::kInstantaneousSurface;
+  const double z_b = waves_.WaveZoneBottom(scale.waves);
+  const double band = kCurrentBlendFraction * std::abs(z_b);
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const WaveState& w = waves[i];
+    if (w.eta_known && p[i].z() > w.eta_m) {  // dry
+      u[i].setZero();
+      a[i].setZero();
+      continue;
+    }
+    double shift = 0.0;
+    if (moving && w.eta_known) {
+      const double weight =
+          std::isfinite(z_b) && band > 0.0 ? std::clamp((p[i].z() - z_b) / band, 0.0, 1.0) : 1.0;
+      shift = weight * w.eta_m;
+    }
+    const double z_eff = p[i].z() - shift;
+    u[i] = w.u + scale.current * current_.Velocity(z_eff);
+    a[i] = w.a;
+  }
+}
+
 double Ocean::Elevation(double x_m, double y_m, double t_s, FieldScale scale) const {
   return waves_.Elevation(x_m, y_m, t_s, scale.waves);
 }

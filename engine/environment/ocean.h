@@ -36,6 +36,15 @@ class Ocean final : public FluidField {
 
   double Elevation(double x_m, double y_m, double t_s, FieldScale scale) const override;
 
+  // Wave samples (AiryWaves::SampleAt per point, on the thread's ThreadCosSinBuffer: no allocation
+  // once warm) and their completion: the wet test z <= η and the current, read at the same depth
+  // below the surface as Kinematics (same reference, same blend towards the wave zone's bottom).
+  bool SupportsWaveSamples() const override { return true; }
+  void SampleWaves(std::span<const Vec3> p, double t_s, double wave_scale, double wave_scale_rate,
+                   std::span<WaveSample> out) const override;
+  void CompleteKinematics(std::span<const Vec3> p, std::span<const WaveState> waves, FieldScale scale,
+                          std::span<Vec3> u, std::span<Vec3> a) const override;
+
   // Dynamic wave pressure [Pa] at p (AiryWaves::DynamicPressure with the water density), scaled by
   // scale.waves. Uses the thread's cos/sin buffer (ThreadCosSinBuffer): no allocation once warm.
   double DynamicPressure(const Vec3& p, double t_s, FieldScale scale) const;

@@ -127,6 +127,10 @@ struct EnvironmentSpec {
   // velocity and acceleration bound at a point is within this fraction of the sea's surface values
   // are skipped, and points below the wave zone cost nothing. 0 = every component everywhere.
   double kinematics_tolerance = 1e-6;
+  // Line nodes' wave kinematics summed every this many seconds and interpolated in time in between
+  // (cubic Hermite with exact time derivatives; KinematicsTimeGrid). A positive multiple of
+  // analysis.dt_s; 0 = every step.
+  double kinematics_interval_s = 0.0;
   std::vector<WaveComponentSpec> waves;  // regular Airy components; empty: still water
   std::vector<SeaStateSpec> spectra;     // irregular seas, realised into components and summed
   WindSpec wind;

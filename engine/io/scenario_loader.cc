@@ -104,6 +104,7 @@ class Loader {
     LoadLines(r.Child("lines"));
     LoadHullSection(sink_, r.Child("hull"), s_.environment, base_dir_, s_.hull);
     LoadAnalysis(r.Child("analysis"));
+    CheckKinematicsInterval();
     r.Finish();
     CheckHullAndCoupling(sink_, s_);
     return std::move(s_);
@@ -175,6 +176,9 @@ class Loader {
       w.ReadChoice("stretching", env.stretching, kStretchings);
       w.ReadDouble("kinematics_tolerance", env.kinematics_tolerance, Need::kOptional,
                    Range::Closed(0.0, kMaxKinematicsTolerance, "in [0, 0.01]"));
+      interval_ok_ = w.ReadDouble("kinematics_interval_s", env.kinematics_interval_s, Need::kOptional,
+                                  Range::NonNegative());
+      interval_mark_ = w.MarkOf("kinematics_interval_s");
       const YAML::Node comps = w.Child("components");
       if (ExpectSequence(sink_, comps, w.PathOf("components"))) {
         for (size_t i = 0; i < comps.size(); ++i) {
@@ -737,9 +741,26 @@ class Loader {
     a.Finish();
   }
 
+  // environment.waves.kinematics_interval_s: 0, or a positive multiple n >= 1 of analysis.dt_s within
+  // a relative 1e-9 (the grid times must be step times; 1e-9 is far above the rounding of a decimal
+  // such as 0.1 / 0.01 and far below any real mismatch).
+  void CheckKinematicsInterval() {
+    constexpr double kMultipleTolerance = 1e-9;
+    const double iv = s_.environment.kinematics_interval_s, dt = s_.analysis.dt_s;
+    if (!interval_ok_ || iv == 0.0 || !(dt > 0.0)) return;
+    const double ratio = iv / dt;
+    const double n = std::round(ratio);
+    if (n >= 1.0 && std::abs(ratio - n) <= kMultipleTolerance * ratio) return;
+    sink_.Add("environment.waves.kinematics_interval_s", interval_mark_,
+              "must be 0 or a positive multiple of analysis.dt_s = " + Num(dt) +
+                  " (within 1e-9 relative), got " + Num(iv));
+  }
+
   ProblemSink& sink_;
   std::string base_dir_;
   Scenario s_;
+  bool interval_ok_ = false;
+  YAML::Mark interval_mark_;
   bool depth_ok_ = true;
   bool density_ok_ = true;
   bool gravity_ok_ = true;
@@ -845,6 +866,10 @@ std::string ExpandedScenarioYaml(const Scenario& s) {
   o << "  waves:\n";
   o << "    stretching: " << WordOf(env.stretching, kStretchings) << "\n";
   o << "    kinematics_tolerance: " << Num(env.kinematics_tolerance) << "\n";
+  // Written only when set, so that the expanded file (and the hash) of every scenario without the
+  // key stays what it was.
+  if (env.kinematics_interval_s > 0.0)
+    o << "    kinematics_interval_s: " << Num(env.kinematics_interval_s) << "\n";
   o << "    components:" << (env.waves.empty() ? " []" : "") << "\n";
   for (const auto& w : env.waves)
     o << "      - {height_m: " << Num(w.height_m) << ", period_s: " << Num(w.period_s)

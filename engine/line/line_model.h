@@ -52,6 +52,9 @@ struct LineModel {
   Vec3 anchor = Vec3::Zero();
   SeabedModel seabed;
   double gravity_m_s2 = 9.81;
+  // Wave kinematics at the nodes on a time grid of this interval [s] (KinematicsTimeGrid;
+  // environment.waves.kinematics_interval_s); 0 = summed every step (LineSolver::UpdateFluid).
+  double kinematics_interval_s = 0.0;
 
   int num_nodes() const { return static_cast<int>(s0_m.size()); }
   int num_elements() const { return static_cast<int>(elements.size()); }

@@ -24,6 +24,11 @@ LineSolver::LineSolver(const LineModel& model, const FluidField* fluid, const To
   lu_.Reserve(num_free_);
   for (auto* vec : {&work_d_, &work_v_, &work_a_, &work_i_, &work_g_, &work_r_})
     vec->setZero(3 * num_free_);
+  if (model_.kinematics_interval_s > 0.0) {
+    FPS_DEMAND(fluid_ != nullptr && fluid_->SupportsWaveSamples(),
+               "line '" << model_.name << "': kinematics_interval_s needs a field with wave samples");
+    grid_.emplace(model_.kinematics_interval_s, static_cast<std::size_t>(nn));
+  }
 }
 
 void LineSolver::SetSeabedSmoothing(double fraction) {
@@ -82,13 +87,18 @@ void LineSolver::UpdateFluid(double t) {
 }
 
 void LineSolver::PrepareStep(double t_new, const double* d_last, const double* v_last) {
-  // Fluid kinematics are frozen over the step, evaluated at the last converged positions at t_{n+1}.
+  // Fluid kinematics are frozen over the step, evaluated at the last converged positions at t_{n+1}:
+  // summed now, or interpolated from the time grid's samples (KinematicsTimeGrid; the velocities
+  // v_ predict where the next grid sample is taken).
   for (int i = 0; i < num_unknown_nodes(); ++i) {
     x_[i + 1] = Eigen::Map<const Vec3>(d_last + 3 * i);
     v_[i + 1] = Eigen::Map<const Vec3>(v_last + 3 * i);
   }
   if (!top_free_) x_.back() = top_x_;
-  UpdateFluid(t_new);
+  if (grid_)
+    grid_->Evaluate(*fluid_, x_, v_, t_new, schedule_.ramp_s, schedule_.ramp_current, uf_, af_);
+  else
+    UpdateFluid(t_new);
   if (!top_coupled_) top_->Evaluate(t_new, &top_x_, &top_v_, &top_a_);
 }
 

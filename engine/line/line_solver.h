@@ -2,9 +2,11 @@
 // One line as a Newmark system: the free nodes 1..n-2 are the unknowns, the anchor (node 0) is fixed
 // and the top (node n-1) follows a prescribed motion, exactly as weak coupling drives it from the hull.
 // Owns all its work arrays (allocated at construction: the time loop allocates nothing).
+#include <optional>
 #include <vector>
 
 #include "engine/environment/fluid_field.h"
+#include "engine/environment/kinematics_time_grid.h"
 #include "engine/integrators/newmark_family.h"
 #include "engine/line/line_model.h"
 #include "engine/line/top_motion.h"
@@ -121,8 +123,13 @@ class LineSolver final : public NewmarkSystem {
   int num_unknown_nodes() const { return num_free_ + (top_free_ ? 1 : 0); }
   // The node of a free DOF index.
   int NodeOfDof(int dof) const { return dof / 3 + 1; }
-  // Fluid kinematics at the nodes for time t at the current positions.
+  // Fluid kinematics at the nodes for time t at the current positions, summed now (the per-step
+  // path; PrepareStep uses the time grid instead when model.kinematics_interval_s > 0).
   void UpdateFluid(double t_s);
+  // The node kinematics' time grid (null when the interval is 0).
+  const KinematicsTimeGrid* kinematics_grid() const { return grid_ ? &*grid_ : nullptr; }
+  const std::vector<Vec3>& fluid_velocities() const { return uf_; }
+  const std::vector<Vec3>& fluid_accelerations() const { return af_; }
   FieldScale ScaleAt(double t_s) const;
 
  private:
@@ -152,6 +159,7 @@ class LineSolver final : public NewmarkSystem {
   TangentMode tangent_mode_ = TangentMode::kLu;
   NewmarkIntegrator integrator_;
   Eigen::VectorXd work_d_, work_v_, work_a_, work_i_, work_g_, work_r_;
+  std::optional<KinematicsTimeGrid> grid_;  // model_.kinematics_interval_s > 0
   TrussBlock block_;  // Evaluate's elements, kTrussLanes at a time (EvaluateTrussBlock)
 };
 
