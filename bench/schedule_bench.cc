@@ -237,58 +237,34 @@ double WakeSeconds() {
   return (w != nullptr && *w != '\0' ? std::atof(w) : 6.0) * 1e-6;
 }
 
-// The case study's serial part is the hull RK4, and within it the members' Morison evaluations
-// (MorisonHull::Add: wet geometry and the fluid kinematics at ~116 wet points x 200 components),
-// four per step. Median wall time of one, at the system's current state, repeated (warm caches: in
-// the run they are colder, so what stays serial below is if anything overestimated).
-double MorisonEvaluationSeconds(engine::FloatingSystem* sys) {
-  engine::MorisonHull& hull = *sys->hull_build().members;
-  const engine::RigidBodyState s = sys->hull_state();
-  engine::LoadContext ctx;
-  ctx.t_s = sys->time();
-  engine::HullLoads loads;
-  std::vector<double> t;
-  for (int k = 0; k < 101; ++k) {
-    const auto t0 = Clock::now();
-    loads.Clear();
-    hull.Add(s, ctx, loads);
-    t.push_back(Seconds(t0, Clock::now()));
+// The case study's hull members (MorisonHull) run each of their four evaluations per WkC step as a
+// parallel phase of FloatingSystem::kHullStripChunks chunks (the recorded profile has them: the
+// phases whose size is not the number of lines). What-if (not implemented in the engine;
+// bench/README.md): the strips' fluid kinematics of a step evaluated once per distinct stage time
+// (t, t + h/2, t + h) at the start-of-step pose, as tasks inside the PREVIOUS step's line phase (it
+// knows that pose) — an approximation (the strips' kinematics frozen over the step, as the lines'
+// are): the recorded chunks of three of the four hull phases move into the line phase, the hull
+// phases and their overheads go, their serial gaps (the RK4's other work) stay serial.
+tasks::StepProfile HullOverlappedWhatIf(const tasks::StepProfile& typical, int lines) {
+  tasks::StepProfile p;
+  p.serial_after_s = typical.serial_after_s;
+  std::vector<double> moved;
+  int hull_phases = 0;
+  double carry = 0.0;
+  for (const tasks::StepProfile::Phase& ph : typical.phases) {
+    if (static_cast<int>(ph.cost_s.size()) != lines) {
+      carry += ph.serial_before_s;
+      if (hull_phases++ < 3) moved.insert(moved.end(), ph.cost_s.begin(), ph.cost_s.end());
+      continue;
+    }
+    tasks::StepProfile::Phase q = ph;
+    q.serial_before_s += carry;
+    carry = 0.0;
+    q.cost_s.insert(q.cost_s.end(), moved.begin(), moved.end());
+    moved.clear();
+    p.phases.push_back(q);
   }
-  std::nth_element(t.begin(), t.begin() + t.size() / 2, t.end());
-  return t[t.size() / 2];
-}
-
-// What-if profiles for the case study (not implemented in the engine; bench/README.md): the four
-// Morison evaluations of a step, 4 t_m of the serial part, taken off the serial path.
-//   mode 1: each becomes a parallel phase of kHullChunks equal tasks before the line phase (an exact
-//           change: the points are independent), paying its own phase overheads;
-//   mode 2: the fluid kinematics of a step are evaluated once per distinct stage time (3) at the
-//           start-of-step pose, as kHullChunks tasks each inside the PREVIOUS step's line phase (it
-//           knows that pose): an approximation (the strips' kinematics frozen over the step, as the
-//           lines' are), with 3 t_m of work in the line phase and none serial.
-constexpr int kHullChunks = 16;
-tasks::StepProfile HullWhatIf(const tasks::StepProfile& typical, double t_m, int mode) {
-  tasks::StepProfile p = typical;
-  if (p.phases.empty()) return p;
-  tasks::StepProfile::Phase& lines = p.phases.front();
-  const double moved = std::min(4.0 * t_m, lines.serial_before_s);
-  lines.serial_before_s -= moved;
-  if (mode == 2) {
-    for (int k = 0; k < 3 * kHullChunks; ++k) lines.cost_s.push_back(3.0 * t_m / (3 * kHullChunks));
-    return p;
-  }
-  std::vector<tasks::StepProfile::Phase> phases;
-  const double rest = lines.serial_before_s / 4.0;  // the RK4's other serial work, between the stages
-  for (int stage = 0; stage < 4; ++stage) {
-    tasks::StepProfile::Phase h;
-    h.serial_before_s = rest;
-    h.cost_s.assign(kHullChunks, t_m / kHullChunks);
-    phases.push_back(h);
-  }
-  lines.serial_before_s = 0.0;
-  phases.push_back(lines);
-  for (std::size_t k = 1; k < p.phases.size(); ++k) phases.push_back(p.phases[k]);
-  p.phases = phases;
+  p.serial_after_s += carry;
   return p;
 }
 
@@ -325,7 +301,7 @@ void BM_SchedulePredict(benchmark::State& state) {
     // every runner below lives in its own scope: a 1-thread runner alive would cap the 2-thread ones.
     std::vector<tasks::StepProfile> prof;
     std::vector<double> wall1;
-    double hull_eval_s = 0.0;  // one MorisonHull::Add (case study), for the what-if variants
+    bool hull_phases = false;  // the case study's Morison members run as phases of their own
     tasks::DispatchOverhead graph_in_situ, static_in_situ, graph_empty;
     {
       // The recorded run at one thread, one task per line (GraphRunner).
@@ -337,7 +313,7 @@ void BM_SchedulePredict(benchmark::State& state) {
       const std::int64_t first_phase = rec.phases_started();
       wall1 = RecordSteps(&sys, &rec, kSteps);
       prof = tasks::RecordedStepProfiles(rec);
-      if (system == 1 && sys.hull_build().members != nullptr) hull_eval_s = MorisonEvaluationSeconds(&sys);
+      hull_phases = sys.hull_build().members != nullptr && kind == engine::CouplingKind::kWkc;
       graph_in_situ = tasks::OverheadFromRecording(rec, first_phase, rec.phases_started());
       // For the record: the same fit on empty bodies (it misses the cold-cache part).
       graph_empty = tasks::MeasureDispatchOverhead(&graph1, n, 200);
@@ -372,7 +348,15 @@ void BM_SchedulePredict(benchmark::State& state) {
     tasks::SimOverheads o;
     o.per_index_s = std::max(0.0, static_in_situ.per_index_s);
     o.per_task_s = std::max(0.0, graph_in_situ.per_index_s - static_in_situ.per_index_s);
-    o.per_spawn_s = n > 1 ? std::max(0.0, (graph_in_situ.per_phase_s - static_in_situ.per_phase_s) / (n - 1)) : 0.0;
+    // The medians are those of the most common phase: its tasks are the spawns (the case study's WkC
+    // step has four hull-strip phases of 16 chunks per line phase of n).
+    std::vector<double> sizes;
+    for (const tasks::StepProfile& sp : prof)
+      for (const auto& ph : sp.phases) sizes.push_back(static_cast<double>(ph.cost_s.size()));
+    const int n_phase = sizes.empty() ? n : static_cast<int>(MedianOf(sizes));
+    o.per_spawn_s = n_phase > 1
+                        ? std::max(0.0, (graph_in_situ.per_phase_s - static_in_situ.per_phase_s) / (n_phase - 1))
+                        : 0.0;
     const double base1 = std::max(0.0, static_in_situ.per_phase_s - o.per_spawn_s);  // trigger + join
     const double wake = WakeSeconds();
     o.per_phase_s = base1 + wake;  // P >= 2: plus waking the workers
@@ -419,20 +403,17 @@ void BM_SchedulePredict(benchmark::State& state) {
       const char* name;
       tasks::Strategy strategy;
       int split;
-      int hull = 0;  // what-if (case study): 1 the hull's members in parallel phases, 2 overlapped
+      bool hull_overlapped = false;  // what-if (case study): the hull's strips inside the line phase
     };
     std::vector<Variant> variants = {{"per_index", tasks::Strategy::kPerIndex, 1},
                                      {"static_blocks", tasks::Strategy::kStaticBlocks, 1},
                                      {"round_robin", tasks::Strategy::kRoundRobin, 1},
                                      {"lpt", tasks::Strategy::kLpt, 1},
                                      {"per_index_split2", tasks::Strategy::kPerIndex, 2}};
-    if (hull_eval_s > 0.0) {
-      variants.push_back({"per_index_whatif_hull_parallel", tasks::Strategy::kPerIndex, 1, 1});
-      variants.push_back({"per_index_whatif_hull_overlapped", tasks::Strategy::kPerIndex, 1, 2});
-    }
+    if (hull_phases) variants.push_back({"per_index_whatif_hull_overlapped", tasks::Strategy::kPerIndex, 1, true});
     for (const Variant& v : variants) {
       // optimistic split: a free interface solve
-      const tasks::StepProfile p = v.hull != 0     ? HullWhatIf(typical, hull_eval_s, v.hull)
+      const tasks::StepProfile p = v.hull_overlapped ? HullOverlappedWhatIf(typical, n)
                                    : v.split > 1   ? tasks::SplitTasks(typical, v.split, 0.0)
                                                    : typical;
       double sp8 = 0, sp32 = 0, sp128 = 0, sim2 = 0, serial_fraction = 0, max_speedup = 0;

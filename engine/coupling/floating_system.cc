@@ -75,6 +75,10 @@ FloatingSystem::FloatingSystem(const Scenario& sc, ParallelRunner* runner) : sce
     v->reserve(max_nodes);
   if (h.mass_balance) BalanceMass();
   hull_ = BuildHull(scenario_, *fluid_);
+  // The members' strips run as a parallel phase of kHullStripChunks tasks on the lines' runner (at
+  // most one per line: the runner is built for num_lines() indices); the same bits for any runner.
+  if (hull_.members != nullptr)
+    hull_.members->SetRunner(runner_, std::max(1, std::min(kHullStripChunks, num_lines())));
   const bool stc = coupling() == CouplingKind::kStcGlobal || coupling() == CouplingKind::kStcCondensed;
   // Strong coupling ties a frame line to the hull by the exact 6-DOF clamp only.
   if (stc && !prescribed_) {

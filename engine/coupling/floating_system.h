@@ -61,6 +61,9 @@ struct CoupledStepReport {
 
 class FloatingSystem {
  public:
+  // Tasks per evaluation of the hull's Morison members (MorisonHull::SetRunner): enough for 16 cores.
+  static constexpr int kHullStripChunks = 16;
+
   FloatingSystem(const Scenario& scenario, ParallelRunner* runner);
   ~FloatingSystem();
 

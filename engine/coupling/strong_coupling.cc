@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 #include "engine/core/error.h"
 #include "engine/core/ramp.h"
@@ -196,6 +197,7 @@ RigidBodyState StrongCoupling::HullState(const Eigen::VectorXd& d, const Eigen::
 
 void StrongCoupling::PrepareStep(double t_new, const double* d_last, const double* v_last) {
   t_ = t_new;
+  memo_valid_ = false;
   static constexpr double kZero6[6] = {0, 0, 0, 0, 0, 0};
   GeneralizedHull h;
   h.Set(d_last + hull_offset_, v_last + hull_offset_, kZero6);
@@ -218,7 +220,8 @@ void StrongCoupling::HullForceOnly(const GeneralizedHull& h, const LoadContext& 
   HullParts(h, ctx, &inertia, force);
 }
 
-void StrongCoupling::HullParts(const GeneralizedHull& h, const LoadContext& ctx, Vec6* inertia, Vec6* force) {
+void StrongCoupling::HullParts(const GeneralizedHull& h, const LoadContext& ctx, Vec6* inertia, Vec6* force,
+                               bool memo) {
   if (NearGimbalLock(h.theta)) {
     NumericalFailure f;
     f.time_s = ctx.t_s;
@@ -227,7 +230,24 @@ void StrongCoupling::HullParts(const GeneralizedHull& h, const LoadContext& ctx,
              std::to_string(f.norm) + " deg";
     throw NumericalError(f);
   }
-  hull_->Loads(h.State(), ctx, &loads_work_);
+  const RigidBodyState state = h.State();
+  if (memo) {
+    const std::array<double, 13> key = {ctx.t_s,           state.position.x(), state.position.y(), state.position.z(),
+                                        state.euler.x(),   state.euler.y(),    state.euler.z(),    state.velocity.x(),
+                                        state.velocity.y(), state.velocity.z(), state.omega.x(),    state.omega.y(),
+                                        state.omega.z()};
+    if (memo_valid_ && std::memcmp(key.data(), memo_key_.data(), sizeof(double) * key.size()) == 0) {
+      loads_work_ = memo_loads_;
+      ++timings_.hull_loads_reused;
+    } else {
+      hull_->Loads(state, ctx, &loads_work_);
+      memo_loads_ = loads_work_;
+      memo_key_ = key;
+      memo_valid_ = true;
+    }
+  } else {
+    hull_->Loads(state, ctx, &loads_work_);
+  }
   const RigidBodyProperties& P = hull_->properties();
   const Mat6& Am = loads_work_.added_mass;
   const Mat3 Ig = h.A.transpose() * P.inertia_body_kg_m2 * h.A;
@@ -402,7 +422,7 @@ bool StrongCoupling::Evaluate(const double* d, const double* v, const double* ab
   const auto t1 = Clock::now();  // the hull phase (after the exchange, which is timed on its own)
   const LoadContext ctx = ContextAt(t_);
   Vec6 hi, hf;
-  HullParts(h_, ctx, &hi, &hf);
+  HullParts(h_, ctx, &hi, &hf, /*memo=*/true);
   loads_ = loads_work_;
   Eigen::Map<Vec6>(inertia + hull_offset_) = hi;
   Eigen::Map<Vec6>(force + hull_offset_) = hf;
@@ -535,6 +555,7 @@ void StrongCoupling::AcceptStep() {
       lines_[i]->AcceptStep();
   }
   hull_->AcceptStep(h_.State(), t_);
+  memo_valid_ = false;
 }
 
 namespace {

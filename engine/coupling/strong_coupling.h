@@ -127,6 +127,7 @@ struct StcTimings {
   double solve = 0.0;          // forward/back substitution (parallel) or global solve
   long evaluations = 0, tangents = 0, solves = 0;
   long hull_jacobians = 0;  // central-difference hull Jacobians computed (12 hull evaluations each)
+  long hull_loads_reused = 0;  // Evaluate's hull loads taken from the memo (same state, same step)
   double exchange = 0.0;    // in StcReduction::GatherLines (lines over processes; waiting included)
   long exchanges = 0;
 };
@@ -200,7 +201,8 @@ class StrongCoupling final : public NewmarkSystem {
 
  private:
   // Hull residual parts at the generalized state h (line reactions frozen in top_in_/top_g_).
-  void HullParts(const GeneralizedHull& h, const LoadContext& ctx, Vec6* inertia, Vec6* force);
+  // memo: Evaluate's own call, whose hull loads are kept and reused while the state is the same.
+  void HullParts(const GeneralizedHull& h, const LoadContext& ctx, Vec6* inertia, Vec6* force, bool memo = false);
   void HullForceOnly(const GeneralizedHull& h, const LoadContext& ctx, Vec6* force);
   void HullTangent(const double* q, const double* qd, const double* qdd, const LoadContext& ctx,
                    const TangentWeights& w);
@@ -254,6 +256,14 @@ class StrongCoupling final : public NewmarkSystem {
   double J_seen_time_ = std::numeric_limits<double>::quiet_NaN();  // the last step time seen
   long J_steps_seen_ = 0, J_refresh_step_ = 0;  // steps seen; the step of the last refresh
   Eigen::PartialPivLU<Mat6> red_lu_;
+  // The hull models' loads at Evaluate's last hull state, keyed by the bits of (t, x_G, θ, v, ω).
+  // Newton evaluates the residual alone and then, at the SAME state, the tangent; between PrepareStep
+  // and AcceptStep the models' Loads(s, ctx) is a function of (s, t) only (the radiation history, the
+  // load caches' memo, the members' geometry depend on nothing else), so the memo gives the same
+  // bits as evaluating again. Cleared by PrepareStep and AcceptStep.
+  HullLoads memo_loads_;
+  std::array<double, 13> memo_key_{};
+  bool memo_valid_ = false;
 
   std::unique_ptr<CholmodSolver> cholmod_;
   std::vector<int> col_ptr_, row_index_;

@@ -27,15 +27,25 @@ bool Finite(const Vec3& v) { return v.allFinite(); }
 // J = [I, −[r]×]). rot_inertia adds a mass spread along the axis about r: (m l²/12) P in the ω̇ block.
 // The lower-left block is written as the transpose of the upper-right and the ω̇ block symmetrised,
 // so M stays symmetric bit for bit.
-void AddPointAddedMass(Mat6& M, double m, const Mat3& P, const Vec3& r, double rot_inertia) {
+// Added mass m acting along the projector P at lever r (global, about the CG) on [a_G; ω̇_g]: the
+// reaction is f = −m P (a_G + ω̇_g × r) = −m P (a_G − [r]× ω̇_g), its moment r × f, so the increment is
+//   m [ P, −P [r]× ; [r]× P, −[r]× P [r]× ]   (symmetric, positive semi-definite: m Jᵀ P J,
+// J = [I, −[r]×]). rot_inertia adds a mass spread along the axis about r: (m l²/12) P in the ω̇ block.
+// The lower-left block is written as the transpose of the upper-right and the ω̇ block symmetrised,
+// so M stays symmetric bit for bit. Every entry of the 6×6 receives exactly one term, so summing
+// these increments later, in the same order, is the same IEEE additions as adding each block in
+// place (the running sum this replaced).
+Mat6 PointAddedMass(double m, const Mat3& P, const Vec3& r, double rot_inertia) {
   const Mat3 S = Skew(r);
   const Mat3 PS = P * S;
   const Mat3 coupling = -m * PS;
   const Mat3 rr = -m * (S * PS) + rot_inertia * P;
-  M.block<3, 3>(0, 0) += m * P;
-  M.block<3, 3>(0, 3) += coupling;
-  M.block<3, 3>(3, 0) += coupling.transpose();
-  M.block<3, 3>(3, 3) += 0.5 * (rr + rr.transpose());
+  Mat6 C;
+  C.block<3, 3>(0, 0) = m * P;
+  C.block<3, 3>(0, 3) = coupling;
+  C.block<3, 3>(3, 0) = coupling.transpose();
+  C.block<3, 3>(3, 3) = 0.5 * (rr + rr.transpose());
+  return C;
 }
 
 }  // namespace
@@ -95,89 +105,189 @@ MorisonHull::MorisonHull(std::vector<HullMemberSpec> members, double rho_kg_m3, 
   waterplane_.assign(n_strips, 0.0);
   caps_.assign(2 * members_.size(), Wet{});
   axis_.assign(members_.size(), Vec3::Zero());
-  const std::size_t n_points = n_strips + caps_.size();
-  points_.assign(n_points, Vec3::Zero());
-  u_fluid_.assign(n_points, Vec3::Zero());
-  a_fluid_.assign(n_points, Vec3::Zero());
-  wet_index_.assign(n_points, 0);
-  wet_points_.assign(n_points, Vec3::Zero());
-  wet_u_.assign(n_points, Vec3::Zero());
-  wet_a_.assign(n_points, Vec3::Zero());
+  sigma_.assign(members_.size(), 0.0);
+  down_.assign(members_.size(), Vec3::Zero());
+  projector_.assign(members_.size(), Mat3::Identity());
+  centripetal_axis_.assign(members_.size(), Vec3::Zero());
+  strip_member_.assign(n_strips, 0);
+  for (std::size_t j = 0; j < members_.size(); ++j)
+    for (int i = 0; i < specs_[j].strips; ++i) strip_member_[members_[j].first_strip + i] = static_cast<int>(j);
+  const std::size_t n_items = n_strips + caps_.size();
+  u_fluid_.assign(n_items, Vec3::Zero());
+  a_fluid_.assign(n_items, Vec3::Zero());
+  contribution_.assign(n_items, Contribution{});
+  SetRunner(nullptr, 1);
 }
 
-void MorisonHull::Evaluate(const FluidField& field, const RigidBodyState& s, double t_s,
-                           FieldScale scale, bool need_kinematics) {
+void MorisonHull::SetRunner(ParallelRunner* runner, int chunks) {
+  FPS_DEMAND(chunks >= 1, "chunks " << chunks);
+  runner_ = runner;
+  chunks_ = chunks;
+  const int n_items = static_cast<int>(contribution_.size());
+  chunk_capacity_ = (n_items + chunks - 1) / chunks;
+  const std::size_t n = static_cast<std::size_t>(chunk_capacity_) * static_cast<std::size_t>(chunks);
+  wet_index_.assign(n, 0);
+  wet_points_.assign(n, Vec3::Zero());
+  wet_u_.assign(n, Vec3::Zero());
+  wet_a_.assign(n, Vec3::Zero());
+}
+
+void MorisonHull::Evaluate(const FluidField& field, const RigidBodyState& s, double t_s, FieldScale scale,
+                           Hydro hydro) {
+  // (1) Serial: the pose, each member's axis and cut direction, the strip end points.
   body_to_global_ = GlobalToBody(s.euler).transpose();
   const Mat3& At = body_to_global_;
-  const std::size_t n_strips = strips_.size();
   const bool mean_surface = parts_ == MorisonParts::kDrag || parts_ == MorisonParts::kBuoyancyAndDrag;
+  if (hydro != Hydro::kNone) omega_g_ = At * s.omega;
   for (std::size_t j = 0; j < members_.size(); ++j) {
     const Member& mb = members_[j];
-    const HullMemberSpec& spec = specs_[j];
-    const int n = spec.strips;
+    const int n = specs_[j].strips;
     const Vec3 e = At * mb.e_body;
     axis_[j] = e;
     // σ = |e_h| = √(1 − e_z²) (hypot keeps it accurate near vertical); m = (e_z e − ẑ)/σ points down
     // inside the cross-section. For a vertical axis the sections are horizontal and m is not needed.
     const double sigma = std::hypot(e.x(), e.y());
-    const Vec3 down = sigma > 0.0 ? Vec3(e.z() * e.x() / sigma, e.z() * e.y() / sigma, -sigma)
-                                  : Vec3::Zero();
+    sigma_[j] = sigma;
+    down_[j] = sigma > 0.0 ? Vec3(e.z() * e.x() / sigma, e.z() * e.y() / sigma, -sigma) : Vec3::Zero();
+    if (hydro != Hydro::kNone) {
+      projector_[j] = Mat3::Identity() - e * e.transpose();
+      centripetal_axis_[j] = omega_g_.cross(omega_g_.cross(e));
+    }
     // Strip end points: x = x_G + Aᵀ X, X on the axis at k/n of the way from end a to end b.
     const Vec3 d_body = mb.b_body - mb.a_body;
     for (int k = 0; k <= n; ++k) {
       const Vec3 X = (k == n) ? mb.b_body : Vec3(mb.a_body + (static_cast<double>(k) / n) * d_body);
       nodes_[mb.first_node + k] = s.position + At * X;
     }
-    for (int i = 0; i < n; ++i) {
-      const Vec3& p0 = nodes_[mb.first_node + i];
-      const Vec3& p1 = nodes_[mb.first_node + i + 1];
-      const Vec3 c = 0.5 * (p0 + p1);
-      // Locally flat water plane at the elevation above the strip centre (at the mean level when
-      // potential flow supplies the incident-wave loads; see MorisonParts).
-      const double eta = mean_surface ? 0.0 : field.Elevation(c.x(), c.y(), t_s, scale);
-      const StripCut cut = CutCylinderStrip(mb.radius, mb.dl, sigma, p0.z() - eta, p1.z() - eta);
-      Wet& w = strips_[mb.first_strip + i];
-      w.volume = cut.volume_m3;
-      w.wet_length = cut.volume_m3 / mb.area;
-      w.point = c;
-      if (cut.volume_m3 > 0.0)
-        w.point += (cut.axial_moment_m4 / cut.volume_m3) * e + (cut.radial_moment_m4 / cut.volume_m3) * down;
-      waterplane_[mb.first_strip + i] = cut.waterplane_area_m2;
-      points_[mb.first_strip + i] = w.point;
-    }
-    // End caps: the end disc lies in a cross-section, so its wet part is a segment along the same m.
-    for (int end = 0; end < 2; ++end) {
-      const bool closed = end == 0 ? spec.cap_a : spec.cap_b;
-      const Vec3& p = nodes_[mb.first_node + (end == 0 ? 0 : n)];
-      Wet& w = caps_[2 * j + end];
-      w.point = p;
-      w.volume = 0.0;
-      if (closed) {
-        const double eta = mean_surface ? 0.0 : field.Elevation(p.x(), p.y(), t_s, scale);
-        const DiscSegment seg = CutTiltedDisc(mb.radius, sigma, p.z() - eta);
-        w.volume = seg.area_m2 / mb.area;  // wet fraction φ
-        w.point += seg.centroid_m() * down;
-      }
-      points_[n_strips + 2 * j + end] = w.point;
+  }
+  // (2) Per item, in chunks: cut, kinematics, contribution (each writes its own items' slots only).
+  if (runner_ != nullptr && chunks_ > 1) {
+    runner_->ForEach(chunks_, [&](int c) { EvaluateChunk(c, field, s, t_s, scale, hydro, mean_surface); });
+  } else {
+    for (int c = 0; c < chunks_; ++c) EvaluateChunk(c, field, s, t_s, scale, hydro, mean_surface);
+  }
+}
+
+void MorisonHull::CutItem(int k, const FluidField& field, double t_s, FieldScale scale, bool mean_surface) {
+  const int n_strips = static_cast<int>(strips_.size());
+  if (k < n_strips) {
+    const int j = strip_member_[k];
+    const Member& mb = members_[j];
+    const int i = k - mb.first_strip;
+    const Vec3& e = axis_[j];
+    const Vec3& p0 = nodes_[mb.first_node + i];
+    const Vec3& p1 = nodes_[mb.first_node + i + 1];
+    const Vec3 c = 0.5 * (p0 + p1);
+    // Locally flat water plane at the elevation above the strip centre (at the mean level when
+    // potential flow supplies the incident-wave loads; see MorisonParts).
+    const double eta = mean_surface ? 0.0 : field.Elevation(c.x(), c.y(), t_s, scale);
+    const StripCut cut = CutCylinderStrip(mb.radius, mb.dl, sigma_[j], p0.z() - eta, p1.z() - eta);
+    Wet& w = strips_[k];
+    w.volume = cut.volume_m3;
+    w.wet_length = cut.volume_m3 / mb.area;
+    w.point = c;
+    if (cut.volume_m3 > 0.0)
+      w.point += (cut.axial_moment_m4 / cut.volume_m3) * e + (cut.radial_moment_m4 / cut.volume_m3) * down_[j];
+    waterplane_[k] = cut.waterplane_area_m2;
+    return;
+  }
+  // End caps: the end disc lies in a cross-section, so its wet part is a segment along the same m.
+  const int cap = k - n_strips;
+  const int j = cap / 2, end = cap % 2;
+  const Member& mb = members_[j];
+  const HullMemberSpec& spec = specs_[j];
+  const bool closed = end == 0 ? spec.cap_a : spec.cap_b;
+  const Vec3& p = nodes_[mb.first_node + (end == 0 ? 0 : spec.strips)];
+  Wet& w = caps_[cap];
+  w.point = p;
+  w.volume = 0.0;
+  if (closed) {
+    const double eta = mean_surface ? 0.0 : field.Elevation(p.x(), p.y(), t_s, scale);
+    const DiscSegment seg = CutTiltedDisc(mb.radius, sigma_[j], p.z() - eta);
+    w.volume = seg.area_m2 / mb.area;  // wet fraction φ
+    w.point += seg.centroid_m() * down_[j];
+  }
+}
+
+void MorisonHull::EvaluateChunk(int c, const FluidField& field, const RigidBodyState& s, double t_s,
+                                FieldScale scale, Hydro hydro, bool mean_surface) {
+  const int n_strips = static_cast<int>(strips_.size());
+  const int n_items = static_cast<int>(contribution_.size());
+  for (int k = c; k < n_items; k += chunks_) CutItem(k, field, t_s, scale, mean_surface);
+  if (hydro == Hydro::kNone) return;
+  // The fluid is needed only where the contributions read it: wet strips and wet closed caps (a dry
+  // strip or an open end carries no load). Each point's kinematics do not depend on the others, so
+  // evaluating the chunk's wet ones alone gives them the bits of any other batch.
+  const std::size_t base = static_cast<std::size_t>(c) * static_cast<std::size_t>(chunk_capacity_);
+  std::size_t n_wet = 0;
+  for (int k = c; k < n_items; k += chunks_) {
+    const Wet& w = k < n_strips ? strips_[k] : caps_[k - n_strips];
+    if (w.volume > 0.0) {
+      wet_index_[base + n_wet] = static_cast<std::size_t>(k);
+      wet_points_[base + n_wet] = w.point;
+      ++n_wet;
     }
   }
-  if (!need_kinematics) return;
-  // The fluid is needed only where AccumulateHydrodynamic reads it: wet strips and wet closed caps
-  // (a dry strip or an open end is skipped there). Each point's kinematics do not depend on the
-  // others, so evaluating the wet ones alone gives them the same bits; the rest are set to zero.
-  std::size_t n_wet = 0;
-  for (std::size_t k = 0; k < n_strips; ++k)
-    if (strips_[k].volume > 0.0) wet_index_[n_wet++] = k;
-  for (std::size_t c = 0; c < caps_.size(); ++c)
-    if (caps_[c].volume > 0.0) wet_index_[n_wet++] = n_strips + c;
-  for (std::size_t i = 0; i < n_wet; ++i) wet_points_[i] = points_[wet_index_[i]];
-  const std::span<Vec3> u_wet(wet_u_.data(), n_wet), a_wet(wet_a_.data(), n_wet);
-  field.Kinematics(std::span<const Vec3>(wet_points_.data(), n_wet), t_s, scale, u_wet, a_wet);
-  for (auto& u : u_fluid_) u.setZero();
-  for (auto& a : a_fluid_) a.setZero();
+  if (n_wet == 0) return;
+  field.Kinematics(std::span<const Vec3>(wet_points_.data() + base, n_wet), t_s, scale,
+                   std::span<Vec3>(wet_u_.data() + base, n_wet), std::span<Vec3>(wet_a_.data() + base, n_wet));
+  const bool inertia = hydro == Hydro::kFull;
   for (std::size_t i = 0; i < n_wet; ++i) {
-    u_fluid_[wet_index_[i]] = wet_u_[i];
-    a_fluid_[wet_index_[i]] = wet_a_[i];
+    const std::size_t k = wet_index_[base + i];
+    u_fluid_[k] = wet_u_[base + i];
+    a_fluid_[k] = wet_a_[base + i];
+    ContributeItem(static_cast<int>(k), s, inertia);
+  }
+}
+
+// A wet item's hydrodynamic force, moment about the CG and added-mass increment (the Loads above).
+void MorisonHull::ContributeItem(int k, const RigidBodyState& s, bool inertia) {
+  const int n_strips = static_cast<int>(strips_.size());
+  const Vec3& omega_g = omega_g_;
+  Contribution& out = contribution_[k];
+  if (k < n_strips) {
+    const int j = strip_member_[k];
+    const HullMemberSpec& spec = specs_[j];
+    const Vec3& e = axis_[j];
+    const Mat3& P = projector_[j];
+    const Wet& w = strips_[k];
+    const Vec3 r = w.point - s.position;
+    const Vec3 v_strip = s.velocity + omega_g.cross(r);
+    const Vec3 u_rn = P * (u_fluid_[k] - v_strip);
+    const Vec3& a_f = a_fluid_[k];
+    const double m_added = inertia ? rho_ * spec.Ca_normal * w.volume : 0.0;
+    const double m_fk = inertia ? rho_ * w.volume : 0.0;
+    // ½ ρ Cd D l |u_rn| u_rn + ρ V a_f + ρ Ca V P a_f − ρ Ca V P (ω_g × (ω_g × r)).
+    const Vec3 f = (0.5 * rho_ * spec.Cd_normal * spec.diameter_m * w.wet_length * u_rn.norm()) * u_rn +
+                   m_fk * a_f + m_added * (P * a_f) - m_added * (P * omega_g.cross(omega_g.cross(r)));
+    out.force = f;
+    // The added mass spread over l along e adds −(m l²/12) e × (ω_g × (ω_g × e)) to the moment.
+    const double rot_inertia = m_added * w.wet_length * w.wet_length / 12.0;
+    out.moment = r.cross(f) - rot_inertia * e.cross(centripetal_axis_[j]);
+    out.has_added = m_added > 0.0;
+    if (out.has_added) out.added = PointAddedMass(m_added, P, r, rot_inertia);
+    return;
+  }
+  const int cap = k - n_strips;
+  const int j = cap / 2;
+  const Member& mb = members_[j];
+  const HullMemberSpec& spec = specs_[j];
+  const Vec3& e = axis_[j];
+  const Wet& w = caps_[cap];
+  const Vec3 r = w.point - s.position;
+  const Vec3 v_cap = s.velocity + omega_g.cross(r);
+  const double u_ra = e.dot(u_fluid_[k] - v_cap);
+  const double m_cap = inertia ? rho_ * spec.Ca_axial * mb.cap_volume * w.volume : 0.0;
+  // ½ ρ Cd_a A φ |u_ra| u_ra e + m_cap (e·a_f) e − m_cap (e·(ω_g × (ω_g × r))) e.
+  const double f_axial = 0.5 * rho_ * spec.Cd_axial * mb.area * w.volume * std::abs(u_ra) * u_ra +
+                         m_cap * e.dot(a_fluid_[k]) - m_cap * e.dot(omega_g.cross(omega_g.cross(r)));
+  const Vec3 f = f_axial * e;
+  out.force = f;
+  out.moment = r.cross(f);
+  out.has_added = m_cap > 0.0;
+  if (out.has_added) {
+    const Mat3 Pa = e * e.transpose();
+    out.added = PointAddedMass(m_cap, Pa, r, 0.0);
   }
 }
 
@@ -212,54 +322,24 @@ void MorisonHull::AccumulateBuoyancy(const RigidBodyState& s, HullLoads& out,
   }
 }
 
-void MorisonHull::AccumulateHydrodynamic(const RigidBodyState& s, HullLoads& out, bool inertia) const {
-  const Mat3& At = body_to_global_;
-  const Vec3 omega_g = At * s.omega;
+// (3) Σ over the wet items, member by member in input order, each member's strips then its caps.
+void MorisonHull::AccumulateHydrodynamic(HullLoads& out) const {
   const std::size_t n_strips = strips_.size();
   Vec3 force = Vec3::Zero(), moment = Vec3::Zero();
   Mat6 added = Mat6::Zero();
+  auto add = [&](const Contribution& c) {
+    force += c.force;
+    moment += c.moment;
+    if (c.has_added) added += c.added;
+  };
   for (std::size_t j = 0; j < members_.size(); ++j) {
     const Member& mb = members_[j];
-    const HullMemberSpec& spec = specs_[j];
-    const Vec3& e = axis_[j];
-    const Mat3 P = Mat3::Identity() - e * e.transpose();
-    const Vec3 centripetal_axis = omega_g.cross(omega_g.cross(e));
-    for (int i = 0; i < spec.strips; ++i) {
+    for (int i = 0; i < specs_[j].strips; ++i) {
       const int k = mb.first_strip + i;
-      const Wet& w = strips_[k];
-      if (w.volume <= 0.0) continue;
-      const Vec3 r = w.point - s.position;
-      const Vec3 v_strip = s.velocity + omega_g.cross(r);
-      const Vec3 u_rn = P * (u_fluid_[k] - v_strip);
-      const Vec3& a_f = a_fluid_[k];
-      const double m_added = inertia ? rho_ * spec.Ca_normal * w.volume : 0.0;
-      const double m_fk = inertia ? rho_ * w.volume : 0.0;
-      // ½ ρ Cd D l |u_rn| u_rn + ρ V a_f + ρ Ca V P a_f − ρ Ca V P (ω_g × (ω_g × r)).
-      const Vec3 f = (0.5 * rho_ * spec.Cd_normal * spec.diameter_m * w.wet_length * u_rn.norm()) * u_rn +
-                     m_fk * a_f + m_added * (P * a_f) - m_added * (P * omega_g.cross(omega_g.cross(r)));
-      force += f;
-      // The added mass spread over l along e adds −(m l²/12) e × (ω_g × (ω_g × e)) to the moment.
-      const double rot_inertia = m_added * w.wet_length * w.wet_length / 12.0;
-      moment += r.cross(f) - rot_inertia * e.cross(centripetal_axis);
-      if (m_added > 0.0) AddPointAddedMass(added, m_added, P, r, rot_inertia);
+      if (strips_[k].volume > 0.0) add(contribution_[k]);
     }
-    const Mat3 Pa = e * e.transpose();
-    for (int end = 0; end < 2; ++end) {
-      const Wet& w = caps_[2 * j + end];
-      if (w.volume <= 0.0) continue;  // open, or dry
-      const std::size_t k = n_strips + 2 * j + end;
-      const Vec3 r = w.point - s.position;
-      const Vec3 v_cap = s.velocity + omega_g.cross(r);
-      const double u_ra = e.dot(u_fluid_[k] - v_cap);
-      const double m_cap = inertia ? rho_ * spec.Ca_axial * mb.cap_volume * w.volume : 0.0;
-      // ½ ρ Cd_a A φ |u_ra| u_ra e + m_cap (e·a_f) e − m_cap (e·(ω_g × (ω_g × r))) e.
-      const double f_axial = 0.5 * rho_ * spec.Cd_axial * mb.area * w.volume * std::abs(u_ra) * u_ra +
-                             m_cap * e.dot(a_fluid_[k]) - m_cap * e.dot(omega_g.cross(omega_g.cross(r)));
-      const Vec3 f = f_axial * e;
-      force += f;
-      moment += r.cross(f);
-      if (m_cap > 0.0) AddPointAddedMass(added, m_cap, Pa, r, 0.0);
-    }
+    for (int end = 0; end < 2; ++end)
+      if (caps_[2 * j + end].volume > 0.0) add(contribution_[n_strips + 2 * j + end]);  // closed and wet
   }
   out.force += force;
   out.moment += moment;
@@ -273,9 +353,9 @@ void MorisonHull::AddParts(const RigidBodyState& s, const LoadContext& ctx, Mori
   const bool buoyancy = parts == MorisonParts::kAll || parts == MorisonParts::kBuoyancy ||
                         parts == MorisonParts::kBuoyancyAndDrag;
   const bool inertia = parts == MorisonParts::kAll || parts == MorisonParts::kHydrodynamic;
-  Evaluate(field, s, ctx.t_s, ctx.scale, hydro);
+  Evaluate(field, s, ctx.t_s, ctx.scale, !hydro ? Hydro::kNone : inertia ? Hydro::kFull : Hydro::kDragOnly);
   if (buoyancy) AccumulateBuoyancy(s, out, nullptr);
-  if (hydro) AccumulateHydrodynamic(s, out, inertia);
+  if (hydro) AccumulateHydrodynamic(out);
 }
 
 void MorisonHull::Add(const RigidBodyState& s, const LoadContext& ctx, HullLoads& out) {
@@ -285,7 +365,7 @@ void MorisonHull::Add(const RigidBodyState& s, const LoadContext& ctx, HullLoads
 HullHydrostatics MorisonHull::Hydrostatics(const RigidBodyState& pose, const LoadContext& ctx) {
   HullHydrostatics diag;
   HullLoads scratch;
-  Evaluate(fluid_ != nullptr ? *fluid_ : kStillWater, pose, ctx.t_s, ctx.scale, false);
+  Evaluate(fluid_ != nullptr ? *fluid_ : kStillWater, pose, ctx.t_s, ctx.scale, Hydro::kNone);
   AccumulateBuoyancy(pose, scratch, &diag);
   return diag;
 }
@@ -293,7 +373,7 @@ HullHydrostatics MorisonHull::Hydrostatics(const RigidBodyState& pose, const Loa
 HullHydrostatics MorisonHull::StillWaterHydrostatics(const RigidBodyState& pose) {
   HullHydrostatics diag;
   HullLoads scratch;
-  Evaluate(kStillWater, pose, 0.0, FieldScale{}, false);
+  Evaluate(kStillWater, pose, 0.0, FieldScale{}, Hydro::kNone);
   AccumulateBuoyancy(pose, scratch, &diag);
   return diag;
 }
@@ -301,7 +381,7 @@ HullHydrostatics MorisonHull::StillWaterHydrostatics(const RigidBodyState& pose)
 Vec6 MorisonHull::BuoyancyLoads(const FluidField& field, const RigidBodyState& pose, double t_s,
                                 FieldScale scale) {
   HullLoads loads;
-  Evaluate(field, pose, t_s, scale, false);
+  Evaluate(field, pose, t_s, scale, Hydro::kNone);
   AccumulateBuoyancy(pose, loads, nullptr);
   Vec6 f;
   f << loads.force, loads.moment;
@@ -344,8 +424,8 @@ Mat6 MorisonHull::StillWaterAddedMass(const RigidBodyState& pose) {
   still.velocity.setZero();
   still.omega.setZero();
   HullLoads loads;
-  Evaluate(kStillWater, still, 0.0, FieldScale{}, true);
-  AccumulateHydrodynamic(still, loads);
+  Evaluate(kStillWater, still, 0.0, FieldScale{}, Hydro::kFull);
+  AccumulateHydrodynamic(loads);
   return loads.added_mass;
 }
 

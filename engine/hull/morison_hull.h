@@ -38,11 +38,24 @@
 // The Froude–Krylov axial part is in f_K; the caps add only drag and the diffraction/added mass.
 // Moments about the CG are Σ r × f; strips are summed member by member in input order, caps after each
 // member's strips, so the result is deterministic. Gravity is not here (another model adds −m g).
+//
+// Parallel strips (issue 7). Every evaluation is split in three: (1) serially, the pose (Aᵀ, ω_g) and
+// per member the axis e, P = I − e eᵀ, the cut direction and the strip end points; (2) one
+// ParallelRunner::ForEach over `chunks` chunks of the "items" (strips 0..S−1, then caps 2 m + end),
+// chunk c taking items c, c + C, c + 2C, ... (interleaved, so each chunk gets a share of every
+// member's wet and dry strips): per item the water-plane cut (its elevation call), then the fluid
+// kinematics of the chunk's wet items in one batched FluidField::Kinematics call (each point's
+// kinematics do not depend on the batch), then each wet item's force, moment and added-mass
+// contribution, written to that item's slot; (3) serially, the slots summed in the order above
+// (member by member, strips then caps). Each slot holds exactly the term the running sum used to
+// add, so the sum is the same IEEE operations in the same order for every runner, thread count
+// and chunk count. With no runner (or one chunk) step (2) is a loop on the calling thread.
 #include <span>
 #include <string>
 #include <vector>
 
 #include "engine/core/error.h"
+#include "engine/core/parallel_runner.h"
 #include "engine/core/types.h"
 #include "engine/environment/fluid_field.h"
 #include "engine/hull/hull_types.h"
@@ -126,6 +139,13 @@ class MorisonHull final : public HullLoadModel {
   // with zero velocity and no waves.
   Mat6 StillWaterAddedMass(const RigidBodyState& pose);
 
+  // Runs every later evaluation's per-strip work as `chunks` parallel tasks on runner (nullptr: on
+  // the calling thread). The runner must accept ForEach(chunks) and outlive the hull, and no
+  // evaluation may be called from inside one of its ForEach bodies. Sizes the chunks' work arrays
+  // (allocation here, none per evaluation). chunks >= 1.
+  void SetRunner(ParallelRunner* runner, int chunks);
+  int chunks() const { return chunks_; }
+
   std::span<const HullMemberSpec> members() const { return specs_; }
   int strip_count() const { return static_cast<int>(strips_.size()); }
   double rho_kg_m3() const { return rho_; }
@@ -152,12 +172,26 @@ class MorisonHull final : public HullLoadModel {
     double wet_length = 0.0;    // V / A (strips)
   };
 
-  // Positions, submerged geometry and (if fluid kinematics are needed) the batched kinematics.
-  void Evaluate(const FluidField& field, const RigidBodyState& s, double t_s, FieldScale scale,
-                bool need_kinematics);
+  // Per item (strip or cap), written by the chunk that owns it: the term the ordered sum adds.
+  struct Contribution {
+    Vec3 force = Vec3::Zero();
+    Vec3 moment = Vec3::Zero();
+    Mat6 added = Mat6::Zero();  // PointAddedMass: the added-mass increment (valid when has_added)
+    bool has_added = false;
+  };
+  enum class Hydro { kNone, kDragOnly, kFull };
+
+  // Positions, submerged geometry and (hydro != kNone) the fluid kinematics and each wet item's
+  // hydrodynamic contribution (kDragOnly: the drag terms only, for kDrag).
+  void Evaluate(const FluidField& field, const RigidBodyState& s, double t_s, FieldScale scale, Hydro hydro);
+  // Step (2) for chunk c of chunks_ (items c, c + chunks_, ...).
+  void EvaluateChunk(int c, const FluidField& field, const RigidBodyState& s, double t_s, FieldScale scale,
+                     Hydro hydro, bool mean_surface);
+  void CutItem(int k, const FluidField& field, double t_s, FieldScale scale, bool mean_surface);
+  void ContributeItem(int k, const RigidBodyState& s, bool inertia);
   void AccumulateBuoyancy(const RigidBodyState& s, HullLoads& out, HullHydrostatics* diag) const;
-  // inertia = false: the drag terms only (kDrag).
-  void AccumulateHydrodynamic(const RigidBodyState& s, HullLoads& out, bool inertia = true) const;
+  // The contributions of the last Evaluate (hydro != kNone), summed in member order.
+  void AccumulateHydrodynamic(HullLoads& out) const;
   Vec6 BuoyancyLoads(const FluidField& field, const RigidBodyState& pose, double t_s, FieldScale scale);
   Mat6 Stiffness(const FluidField& field, const RigidBodyState& pose, double t_s, FieldScale scale,
                  HydrostaticSteps steps);
@@ -175,13 +209,24 @@ class MorisonHull final : public HullLoadModel {
   std::vector<Wet> strips_;      // Σ strips
   std::vector<Wet> caps_;        // 2 per member (index 2 m: end a, 2 m + 1: end b); unused if open
   std::vector<Vec3> axis_;       // per member: e (global)
-  std::vector<Vec3> points_;     // kinematics points: strips, then caps
-  std::vector<Vec3> u_fluid_;
+  std::vector<Vec3> u_fluid_;    // per item (strips, then caps): fluid velocity at its wet centroid
   std::vector<Vec3> a_fluid_;
-  // The wet points (wet strips, wet closed caps) of the last evaluation, where the fluid is needed.
-  std::vector<std::size_t> wet_index_;  // their slots in points_
+  // Per chunk, its wet items (wet strips, wet closed caps), where the fluid is needed, compacted
+  // into the chunk's range [c chunk_capacity_, (c + 1) chunk_capacity_).
+  std::vector<std::size_t> wet_index_;  // their item numbers
   std::vector<Vec3> wet_points_, wet_u_, wet_a_;
   std::vector<double> waterplane_;  // per strip: waterplane area (diagnostics)
+  // Parallel strips: per member (refreshed by step (1)), per item, per chunk.
+  std::vector<int> strip_member_;     // member of each strip
+  std::vector<double> sigma_;         // |e_h|
+  std::vector<Vec3> down_;            // the in-section downward direction m
+  std::vector<Mat3> projector_;       // P = I − e eᵀ
+  std::vector<Vec3> centripetal_axis_;  // ω_g × (ω_g × e)
+  Vec3 omega_g_ = Vec3::Zero();
+  std::vector<Contribution> contribution_;  // per item
+  ParallelRunner* runner_ = nullptr;
+  int chunks_ = 1;
+  int chunk_capacity_ = 0;  // items per chunk at most: chunk c's wet arrays are [c cap, (c + 1) cap)
 };
 
 }  // namespace fps::engine

@@ -78,15 +78,37 @@ void PartitionedRunner::SetCosts(std::span<const double> costs) {
   dirty_ = true;
 }
 
+bool PartitionedRunner::ShapeCosts(int n) {
+  // The mean body time per index over the recorder's last cost_window finished phases of n indices
+  // (newest first): a step may run phases of other sizes (the hull's strip chunks besides the
+  // lines), whose indices are other work. No allocation: costs_ holds max_n values.
+  int found = 0;
+  std::fill(costs_.begin(), costs_.begin() + n, 0.0);
+  for (std::int64_t seq = source_->phases_started() - 1; seq >= source_->oldest_phase() && found < options_.cost_window;
+       --seq) {
+    const PhaseRecord* p = source_->phase(seq);
+    if (p == nullptr || p->state != PhaseState::kDone || p->n != n) continue;
+    const std::span<const TaskEvent> ev = source_->events(seq);
+    for (int i = 0; i < n; ++i) costs_[i] += static_cast<double>(ev[i].duration_ns());
+    ++found;
+  }
+  if (found == 0) {
+    std::fill(costs_.begin(), costs_.begin() + n, 1.0);
+    return false;
+  }
+  for (int i = 0; i < n; ++i) costs_[i] /= found;
+  return true;
+}
+
 void PartitionedRunner::Prepare(int n) {
   const bool lpt = options_.strategy == Strategy::kLpt;
-  if (lpt && source_ != nullptr && since_rebalance_ >= options_.rebalance_every) {
-    source_->IndexCosts(options_.cost_window, &stats_);
-    if (stats_.phases > 0) {
-      for (int i = 0; i < max_n_; ++i) costs_[i] = stats_.count[i] > 0 ? stats_.mean_ns[i] : 0.0;
-      dirty_ = true;
-      ++rebalances_;
-    }
+  const bool rebalance_due = since_rebalance_ >= options_.rebalance_every;
+  if (lpt && source_ != nullptr && (rebalance_due || n != assigned_n_)) {
+    // A rebalance, or a phase of another size than the last: its own shape's costs.
+    if (ShapeCosts(n) && rebalance_due) ++rebalances_;
+    dirty_ = true;
+    if (rebalance_due) since_rebalance_ = 0;
+  } else if (lpt && source_ != nullptr && rebalance_due) {
     since_rebalance_ = 0;
   }
   ++since_rebalance_;

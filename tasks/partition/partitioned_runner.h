@@ -17,7 +17,9 @@
 //
 // LPT rebalancing: with a cost source (the TaskRecorder that wraps this runner), every
 // `rebalance_every` ForEach calls the runner reads the mean per-index cost over the recorder's last
-// `cost_window` finished phases and reassigns. Phases, not steps: a WkC step is one phase (the lines'
+// `cost_window` finished phases OF THE SAME SIZE n and reassigns; a ForEach whose n differs from the
+// last one's is assigned from its own size's costs as well (a case-study WkC step runs four phases
+// of the hull's 16 strip chunks besides the line phase). Phases, not steps: a WkC step is one phase (the lines'
 // advance); a StC step is one phase per PrepareStep plus three per Newton iteration, so to rebalance
 // every K StC steps pass K times the phases per step. Until the first costs arrive every index
 // costs 1 (with grain 1: round robin).
@@ -64,6 +66,9 @@ class PartitionedRunner final : public engine::ParallelRunner {
 
  private:
   void Prepare(int n);
+  // costs_[0, n) = the source's mean cost per index over its last cost_window finished phases of n
+  // indices; false (costs 1) when it holds none.
+  bool ShapeCosts(int n);
 
   int max_n_;
   int threads_;

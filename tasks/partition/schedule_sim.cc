@@ -1,6 +1,8 @@
 #include "tasks/partition/schedule_sim.h"
 
 #include <algorithm>
+#include <map>
+#include <utility>
 
 #include "engine/core/error.h"
 
@@ -66,24 +68,23 @@ SimResult SimulateSteps(std::span<const StepProfile> steps, const SimConfig& c) 
   FPS_DEMAND(c.cores >= 1 && c.grain >= 1, "cores " << c.cores << " grain " << c.grain);
   const SimOverheads& o = c.overheads;
   SimResult r;
-  std::vector<double> busy, mean_cost;
-  std::vector<int> count;
+  std::vector<double> busy;
+  std::map<std::size_t, std::pair<std::vector<double>, int>> mean_by_n;  // n -> (mean cost per index, phases)
   for (const StepProfile& step : steps) {
-    // LPT weights: given, or the step's mean cost per index over its phases.
-    std::span<const double> lpt(c.lpt_costs);
+    // LPT weights: given, or per phase the step's mean cost per index over its phases of the same
+    // size n (the runtime's LPT sees the recent past of the same phase shape: a WkC step of the case
+    // study has four hull-strip phases of 16 chunks besides its line phase, whose indices are other
+    // work).
     if (c.strategy == Strategy::kLpt && c.lpt_costs.empty()) {
-      std::size_t m = 0;
-      for (const auto& p : step.phases) m = std::max(m, p.cost_s.size());
-      mean_cost.assign(m, 0.0);
-      count.assign(m, 0);
-      for (const auto& p : step.phases)
-        for (std::size_t i = 0; i < p.cost_s.size(); ++i) {
-          mean_cost[i] += p.cost_s[i];
-          ++count[i];
-        }
-      for (std::size_t i = 0; i < m; ++i)
-        if (count[i] > 0) mean_cost[i] /= count[i];
-      lpt = mean_cost;
+      mean_by_n.clear();
+      for (const auto& p : step.phases) {
+        auto& [mean, count] = mean_by_n[p.cost_s.size()];
+        mean.resize(p.cost_s.size(), 0.0);
+        for (std::size_t i = 0; i < p.cost_s.size(); ++i) mean[i] += p.cost_s[i];
+        ++count;
+      }
+      for (auto& [n, mc] : mean_by_n)
+        for (double& m : mc.first) m /= mc.second;
     }
     const bool pinned = c.strategy != Strategy::kPerIndex;
     double t = 0.0, cp = 0.0, wb = 0.0;
@@ -95,6 +96,8 @@ SimResult SimulateSteps(std::span<const StepProfile> steps, const SimConfig& c) 
       r.serial_part_s += p.serial_before_s;
       r.loss_overhead_s += o.per_phase_s;
       if (n == 0) continue;
+      std::span<const double> lpt(c.lpt_costs);
+      if (c.strategy == Strategy::kLpt && c.lpt_costs.empty()) lpt = mean_by_n.at(p.cost_s.size()).first;
       const std::span<const double> weights =
           c.strategy == Strategy::kLpt ? lpt.subspan(0, std::min(lpt.size(), static_cast<std::size_t>(n)))
                                        : std::span<const double>{};

@@ -65,8 +65,9 @@ struct SimConfig {
   int cores = 1;
   int grain = 1;
   SimOverheads overheads;
-  // Per-index weights for kLpt. Empty: the profile's mean cost per index over its phases (what the
-  // runtime's LPT sees: the measured costs of the recent past).
+  // Per-index weights for kLpt (every phase). Empty: per phase, the profile's mean cost per index over
+  // its phases of the same n (what the runtime's LPT sees: the measured costs of the recent past of
+  // that phase shape; a case-study WkC step has hull-strip phases besides the line phase).
   std::vector<double> lpt_costs;
 };
 

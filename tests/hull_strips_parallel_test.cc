@@ -1,0 +1,181 @@
+// The hull's Morison strips as a parallel phase (issue 7, MorisonHull::SetRunner): every evaluation's
+// per-strip work runs as chunks on a ParallelRunner and the per-strip slots are summed afterwards in
+// member order, so the loads must be the same bits for every runner, thread count and chunk count —
+// the same as with no runner at all. Checked on the case study's own hull (its members and its
+// 200-component sea with the current), for every MorisonParts selection, the hydrostatics and the
+// hydrostatic stiffness; then a whole coupled run (WkC and StC-condensed) on the serial runner
+// against the oneTBB graph runner at 1, 2 and 3 threads; and that an evaluation does not allocate.
+#include <gtest/gtest.h>
+
+#include <bit>
+#include <cstdint>
+#include <memory>
+#include <random>
+#include <vector>
+
+#include "engine/coupling/floating_system.h"
+#include "engine/hull/morison_hull.h"
+#include "engine/io/scenario_loader.h"
+#include "tasks/graph/graph_runner.h"
+#include "tests/support/allocation_counter.h"
+
+namespace fps::engine {
+namespace {
+
+bool SameBits(double a, double b) { return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b); }
+template <class M>
+int DifferingDoubles(const M& a, const M& b) {
+  int n = 0;
+  for (int k = 0; k < a.size(); ++k) n += SameBits(a(k), b(k)) ? 0 : 1;
+  return n;
+}
+int DifferingDoubles(const HullLoads& a, const HullLoads& b) {
+  return DifferingDoubles(a.force, b.force) + DifferingDoubles(a.moment, b.moment) +
+         DifferingDoubles(a.added_mass, b.added_mass);
+}
+
+Scenario CaseStudy8() {
+  Scenario sc = LoadScenarioFile(std::string(FPS_SOURCE_DIR) + "/scenarios/case_study/semisub_8.yaml");
+  sc.analysis.start = StartMode::kCatenary;
+  return sc;
+}
+
+// Poses around the case study's draft, heeled and turned far enough that the columns' waterlines,
+// the pontoons and the braces cut the surface differently; at a time when the sea is ramped up.
+RigidBodyState RandomPose(std::mt19937& rng) {
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  RigidBodyState s;
+  s.position = Vec3(5.0 * u(rng), 5.0 * u(rng), 2.0 * u(rng));
+  s.euler = Vec3(0.08 * u(rng), 0.08 * u(rng), 0.3 * u(rng));
+  s.velocity = Vec3(1.5 * u(rng), 1.5 * u(rng), 0.5 * u(rng));
+  s.omega = Vec3(0.05 * u(rng), 0.05 * u(rng), 0.02 * u(rng));
+  return s;
+}
+
+// Every load the hull computes at a set of poses (all MorisonParts), with `runner` and `chunks`.
+struct Results {
+  std::vector<HullLoads> loads;
+  std::vector<HullHydrostatics> hydrostatics;
+  std::vector<Mat6> matrices;  // still-water stiffness and added mass
+};
+Results Evaluate(const FloatingSystem& sys, ParallelRunner* runner, int chunks) {
+  const MorisonHull& built = *sys.hull_build().members;
+  const std::vector<HullMemberSpec> members(built.members().begin(), built.members().end());
+  const MorisonParts all_parts[] = {MorisonParts::kAll, MorisonParts::kHydrodynamic, MorisonParts::kBuoyancy,
+                                    MorisonParts::kDrag, MorisonParts::kBuoyancyAndDrag};
+  Results out;
+  for (const MorisonParts parts : all_parts) {
+    MorisonHull hull(members, built.rho_kg_m3(), built.g_m_s2(), &sys.fluid(), parts);
+    if (runner != nullptr) hull.SetRunner(runner, chunks);
+    std::mt19937 rng(7 + static_cast<int>(parts));
+    for (int trial = 0; trial < 12; ++trial) {
+      const RigidBodyState s = RandomPose(rng);
+      LoadContext ctx;
+      ctx.t_s = 800.0 + 7.3 * trial;  // past the 700 s ramp: the full sea
+      out.loads.emplace_back();
+      hull.Add(s, ctx, out.loads.back());
+      out.hydrostatics.push_back(hull.Hydrostatics(s, ctx));
+    }
+    // The 12-evaluation stiffness and the still-water added mass go through the same phases.
+    const RigidBodyState s0 = RandomPose(rng);
+    out.matrices.push_back(hull.StillWaterHydrostaticStiffness(s0));
+    out.matrices.push_back(hull.StillWaterAddedMass(s0));
+  }
+  return out;
+}
+
+int DifferingDoubles(const Results& a, const Results& b) {
+  int d = 0;
+  for (std::size_t k = 0; k < a.loads.size(); ++k) {
+    d += DifferingDoubles(a.loads[k], b.loads[k]);
+    const HullHydrostatics &p = a.hydrostatics[k], &q = b.hydrostatics[k];
+    d += DifferingDoubles(p.force_N, q.force_N) + DifferingDoubles(p.moment_Nm, q.moment_Nm) +
+         DifferingDoubles(p.centre_of_buoyancy_m, q.centre_of_buoyancy_m) + (SameBits(p.volume_m3, q.volume_m3) ? 0 : 1) +
+         (SameBits(p.waterplane_area_m2, q.waterplane_area_m2) ? 0 : 1);
+  }
+  for (std::size_t k = 0; k < a.matrices.size(); ++k) d += DifferingDoubles(a.matrices[k], b.matrices[k]);
+  return d;
+}
+
+TEST(MorisonHullStrips, SameBitsForEveryRunnerThreadCountAndChunkCount) {
+  SerialRunner setup;
+  FloatingSystem sys(CaseStudy8(), &setup);
+  ASSERT_NE(sys.hull_build().members, nullptr);
+  const Results want = Evaluate(sys, nullptr, 1);  // no runner: the loop on the calling thread
+  SerialRunner serial;
+  for (int chunks : {1, 2, 3, 16}) EXPECT_EQ(DifferingDoubles(want, Evaluate(sys, &serial, chunks)), 0) << "serial, " << chunks;
+  // One graph runner alive at a time: oneTBB applies the smallest thread limit of all live ones.
+  for (int threads : {1, 2, 3})
+    for (int chunks : {2, 3, 7, 16}) {
+      tasks::GraphRunner graph(16, threads);
+      EXPECT_EQ(DifferingDoubles(want, Evaluate(sys, &graph, chunks)), 0) << threads << " threads, " << chunks;
+    }
+  // The test is only worth something if the loads are not trivial: wet and dry strips, waves.
+  EXPECT_GT(want.loads.front().force.norm(), 1e6);
+  EXPECT_GT(want.loads.front().added_mass.norm(), 1e6);
+}
+
+// An evaluation with the runner and its chunks allocates nothing once warm (the chunks' work arrays
+// are sized by SetRunner; each worker's kinematics buffer on its first use).
+TEST(MorisonHullStrips, NoAllocationPerEvaluation) {
+  SerialRunner setup;
+  FloatingSystem sys(CaseStudy8(), &setup);
+  const MorisonHull& built = *sys.hull_build().members;
+  const std::vector<HullMemberSpec> members(built.members().begin(), built.members().end());
+  SerialRunner serial;
+  tasks::GraphRunner graph(16, 2);
+  for (ParallelRunner* runner : {static_cast<ParallelRunner*>(&serial), static_cast<ParallelRunner*>(&graph)}) {
+    MorisonHull hull(members, built.rho_kg_m3(), built.g_m_s2(), &sys.fluid(), MorisonParts::kAll);
+    hull.SetRunner(runner, 16);
+    std::mt19937 rng(3);
+    LoadContext ctx;
+    ctx.t_s = 750.0;
+    HullLoads loads;
+    for (int k = 0; k < 50; ++k) hull.Add(RandomPose(rng), ctx, loads);  // warm: every worker's buffers
+    g_allocations = 0;
+    g_counting = true;
+    for (int k = 0; k < 20; ++k) hull.Add(RandomPose(rng), ctx, loads);
+    g_counting = false;
+    EXPECT_EQ(g_allocations.load(), 0) << "runner threads " << runner->threads();
+  }
+}
+
+// Whole coupled steps: the 8-line case study from the catenary (hull strips in 8 chunks, one per
+// line), 30 steps, on the serial runner and on the graph runner at 1, 2 and 3 threads: the hull
+// state and every line's nodes and top force the same bits.
+void ExpectSameRunsForEveryThreadCount(CouplingKind coupling, int steps) {
+  Scenario sc = CaseStudy8();
+  sc.analysis.coupling.kind = coupling;
+  SerialRunner serial;
+  FloatingSystem ref(sc, &serial);
+  EXPECT_EQ(ref.hull_build().members->chunks(), 8);
+  ref.StartDynamics();
+  for (int k = 0; k < steps; ++k) ASSERT_TRUE(ref.Step(sc.analysis.dt_s).ok);
+  for (int threads : {1, 2, 3}) {
+    tasks::GraphRunner graph(ref.num_lines(), threads);
+    FloatingSystem sys(sc, &graph);
+    sys.StartDynamics();
+    for (int k = 0; k < steps; ++k) ASSERT_TRUE(sys.Step(sc.analysis.dt_s).ok);
+    const RigidBodyState a = ref.hull_state(), b = sys.hull_state();
+    int d = DifferingDoubles(a.position, b.position) + DifferingDoubles(a.euler, b.euler) +
+            DifferingDoubles(a.velocity, b.velocity) + DifferingDoubles(a.omega, b.omega);
+    for (int i = 0; i < ref.num_lines(); ++i) {
+      for (std::size_t j = 0; j < ref.line_positions(i).size(); ++j)
+        d += DifferingDoubles(ref.line_positions(i)[j], sys.line_positions(i)[j]);
+      d += DifferingDoubles(ref.line_top_force(i), sys.line_top_force(i));
+    }
+    EXPECT_EQ(d, 0) << "threads " << threads;
+  }
+  EXPECT_GT(ref.hull_state().velocity.norm(), 0.0);
+}
+
+TEST(MorisonHullStrips, WeakCouplingRunsAreTheSameBitsForEveryThreadCount) {
+  ExpectSameRunsForEveryThreadCount(CouplingKind::kWkc, 30);
+}
+
+TEST(MorisonHullStrips, CondensedStrongCouplingRunsAreTheSameBitsForEveryThreadCount) {
+  ExpectSameRunsForEveryThreadCount(CouplingKind::kStcCondensed, 20);
+}
+
+}  // namespace
+}  // namespace fps::engine
