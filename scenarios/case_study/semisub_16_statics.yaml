@@ -15,6 +15,9 @@ environment:
       - {depth_m: 0,    speed_m_s: 1.23, direction_deg: 0}
       - {depth_m: 1800, speed_m_s: 0.0,  direction_deg: 0}
     reference: instantaneous_surface
+  # Seabed: the defaults (vertical stiffness and damping, no friction). Coulomb friction 0.5 was tried on
+  # the 30- and 63-line models (docs/case-study.md): it held the risers' grounded parts, but strong
+  # coupling's Newton iteration then stalled on the light umbilicals' grounded nodes (63 lines, t = 0.08 s).
   waves:
     stretching: wheeler
     # JONSWAP Hs 7.16 m, Tp 14.78 s along +x (paper §5). gamma = 2.0: the paper does not state it; 2.0 is
@@ -34,9 +37,14 @@ line_types:
      EA_N: 4.80712e8, Cdn: 1.2, Cdt: 0.008, Can: 1.0, Cat: 0.0, compression: false}
   # fpsflow's flexible lines (issue 6; the paper does not give its risers): production riser with
   # contents 220 kg/m, umbilical 50 kg/m; buoyancy on the outer diameter; Cdn 1.2, Can 1.0.
-  - {name: riser, diameter_m: 0.40, mass_per_length_kg_m: 220.0, EA_N: 7.0e8,
+  # Internal axial damping c (N = EA e + c de/dt, our choice): 50 % of critical for the highest axial
+  # mode of a 5 m element, zeta = c / (L sqrt(EA m)) at omega = (2/L) sqrt(EA/m) (714 rad/s for the
+  # riser, far above what dt = 0.01 s resolves), 5 % for a 50 m element; at wave frequencies its force is
+  # c x strain rate, < 0.1 % of the dynamic tension. It damps the axial snap where a slack part of a riser
+  # is pulled taut again, which nothing else damps (the 30-line model failed in it: docs/case-study.md).
+  - {name: riser, diameter_m: 0.40, mass_per_length_kg_m: 220.0, EA_N: 7.0e8, axial_damping_Ns: 9.8e5,
      Cdn: 1.2, Cdt: 0.0, Can: 1.0, Cat: 0.0, compression: false}
-  - {name: umbilical, diameter_m: 0.18, mass_per_length_kg_m: 50.0, EA_N: 3.0e8,
+  - {name: umbilical, diameter_m: 0.18, mass_per_length_kg_m: 50.0, EA_N: 3.0e8, axial_damping_Ns: 3.1e5,
      Cdn: 1.2, Cdt: 0.0, Can: 1.0, Cat: 0.0, compression: false}
 
 lines:
@@ -245,6 +253,8 @@ analysis:
   output_interval_s: 0.5
   start: statics       # catenary = the paper's timing runs (no static pre-analysis); statics = equilibrium first
   coupling: {type: wkc, line_substeps: 1}
-  # The paper's fixed step: a step whose Newton iteration fails stops the run (with the line, node and
-  # time) instead of being halved; the same setting for every coupling keeps the runs comparable.
-  newton: {max_step_cuts: 0}
+  # The paper's fixed step, except where Newton fails: such a step is halved, at most 4 times (to
+  # 0.625 ms), and the run goes on at 0.01 s; the cuts are counted in summary.json and Table 4. They
+  # happen where a slack stretch of a riser is pulled taut again (docs/case-study.md). The same setting
+  # for every coupling keeps the runs comparable.
+  newton: {max_step_cuts: 4}

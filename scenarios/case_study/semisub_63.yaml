@@ -15,6 +15,9 @@ environment:
       - {depth_m: 0,    speed_m_s: 1.23, direction_deg: 0}
       - {depth_m: 1800, speed_m_s: 0.0,  direction_deg: 0}
     reference: instantaneous_surface
+  # Seabed: the defaults (vertical stiffness and damping, no friction). Coulomb friction 0.5 was tried on
+  # the 30- and 63-line models (docs/case-study.md): it held the risers' grounded parts, but strong
+  # coupling's Newton iteration then stalled on the light umbilicals' grounded nodes (63 lines, t = 0.08 s).
   waves:
     stretching: wheeler
     # JONSWAP Hs 7.16 m, Tp 14.78 s along +x (paper §5). gamma = 2.0: the paper does not state it; 2.0 is
@@ -34,9 +37,14 @@ line_types:
      EA_N: 4.80712e8, Cdn: 1.2, Cdt: 0.008, Can: 1.0, Cat: 0.0, compression: false}
   # fpsflow's flexible lines (issue 6; the paper does not give its risers): production riser with
   # contents 220 kg/m, umbilical 50 kg/m; buoyancy on the outer diameter; Cdn 1.2, Can 1.0.
-  - {name: riser, diameter_m: 0.40, mass_per_length_kg_m: 220.0, EA_N: 7.0e8,
+  # Internal axial damping c (N = EA e + c de/dt, our choice): 50 % of critical for the highest axial
+  # mode of a 5 m element, zeta = c / (L sqrt(EA m)) at omega = (2/L) sqrt(EA/m) (714 rad/s for the
+  # riser, far above what dt = 0.01 s resolves), 5 % for a 50 m element; at wave frequencies its force is
+  # c x strain rate, < 0.1 % of the dynamic tension. It damps the axial snap where a slack part of a riser
+  # is pulled taut again, which nothing else damps (the 30-line model failed in it: docs/case-study.md).
+  - {name: riser, diameter_m: 0.40, mass_per_length_kg_m: 220.0, EA_N: 7.0e8, axial_damping_Ns: 9.8e5,
      Cdn: 1.2, Cdt: 0.0, Can: 1.0, Cat: 0.0, compression: false}
-  - {name: umbilical, diameter_m: 0.18, mass_per_length_kg_m: 50.0, EA_N: 3.0e8,
+  - {name: umbilical, diameter_m: 0.18, mass_per_length_kg_m: 50.0, EA_N: 3.0e8, axial_damping_Ns: 3.1e5,
      Cdn: 1.2, Cdt: 0.0, Can: 1.0, Cat: 0.0, compression: false}
 
 lines:
@@ -189,283 +197,285 @@ lines:
     top: [-30, 41.895113, -20]
     segments: [{type: riser, length_m: 2300, element_length_m: 50}]
     top_refinement: {length_m: 100, element_length_m: 5}
-    touchdown_refinement: {length_m: 50, element_length_m: 5}
+    touchdown_refinement: {length_m: 100, element_length_m: 5}
+    profile: true   # range graph of this riser (profile_/envelope_ files)
   - name: rp02   # riser, +y side
     anchor: [478.680237, 1018.568853, -1800]
     top: [-27.391304, 41.895113, -20]
     segments: [{type: riser, length_m: 2300, element_length_m: 50}]
     top_refinement: {length_m: 100, element_length_m: 5}
-    touchdown_refinement: {length_m: 50, element_length_m: 5}
+    touchdown_refinement: {length_m: 100, element_length_m: 5}
   - name: up01   # umbilical, +y side
     anchor: [436.311564, 1040.590344, -1800]
     top: [-24.782609, 41.895113, -20]
     segments: [{type: umbilical, length_m: 2300, element_length_m: 50}]
     top_refinement: {length_m: 100, element_length_m: 5}
-    touchdown_refinement: {length_m: 50, element_length_m: 5}
+    touchdown_refinement: {length_m: 100, element_length_m: 5}
   - name: rp03   # riser, +y side
     anchor: [392.987202, 1060.541886, -1800]
     top: [-22.173913, 41.895113, -20]
     segments: [{type: riser, length_m: 2300, element_length_m: 50}]
     top_refinement: {length_m: 100, element_length_m: 5}
-    touchdown_refinement: {length_m: 50, element_length_m: 5}
+    touchdown_refinement: {length_m: 100, element_length_m: 5}
   - name: rp04   # riser, +y side
     anchor: [348.802356, 1078.382127, -1800]
     top: [-19.565217, 41.895113, -20]
     segments: [{type: riser, length_m: 2300, element_length_m: 50}]
     top_refinement: {length_m: 100, element_length_m: 5}
-    touchdown_refinement: {length_m: 50, element_length_m: 5}
+    touchdown_refinement: {length_m: 100, element_length_m: 5}
   - name: up02   # umbilical, +y side
     anchor: [303.854012, 1094.074091, -1800]
     top: [-16.956522, 41.895113, -20]
     segments: [{type: umbilical, length_m: 2300, element_length_m: 50}]
     top_refinement: {length_m: 100, element_length_m: 5}
-    touchdown_refinement: {length_m: 50, element_length_m: 5}
+    touchdown_refinement: {length_m: 100, element_length_m: 5}
   - name: rp05   # riser, +y side
     anchor: [258.240739, 1107.585253, -1800]
     top: [-14.347826, 41.895113, -20]
     segments: [{type: riser, length_m: 2300, element_length_m: 50}]
     top_refinement: {length_m: 100, element_length_m: 5}
-    touchdown_refinement: {length_m: 50, element_length_m: 5}
+    touchdown_refinement: {length_m: 100, element_length_m: 5}
   - name: up03   # umbilical, +y side
     anchor: [212.062484, 1118.887609, -1800]
     top: [-11.73913, 41.895113, -20]
     segments: [{type: umbilical, length_m: 2300, element_length_m: 50}]
     top_refinement: {length_m: 100, element_length_m: 5}
-    touchdown_refinement: {length_m: 50, element_length_m: 5}
+    touchdown_refinement: {length_m: 100, element_length_m: 5}
   - name: rp06   # riser, +y side
     anchor: [165.420366, 1127.957734, -1800]
     top: [-9.130435, 41.895113, -20]
     segments: [{type: riser, length_m: 2300, element_length_m: 50}]
     top_refinement: {length_m: 100, element_length_m: 5}
-    touchdown_refinement: {length_m: 50, element_length_m: 5}
+    touchdown_refinement: {length_m: 100, element_length_m: 5}
   - name: rp07   # riser, +y side
     anchor: [118.416466, 1134.776829, -1800]
     top: [-6.521739, 41.895113, -20]
     segments: [{type: riser, length_m: 2300, element_length_m: 50}]
     top_refinement: {length_m: 100, element_length_m: 5}
-    touchdown_refinement: {length_m: 50, element_length_m: 5}
+    touchdown_refinement: {length_m: 100, element_length_m: 5}
   - name: up04   # umbilical, +y side
     anchor: [71.153611, 1139.330759, -1800]
     top: [-3.913043, 41.895113, -20]
     segments: [{type: umbilical, length_m: 2300, element_length_m: 50}]
     top_refinement: {length_m: 100, element_length_m: 5}
-    touchdown_refinement: {length_m: 50, element_length_m: 5}
+    touchdown_refinement: {length_m: 100, element_length_m: 5}
   - name: rp08   # riser, +y side
     anchor: [23.73517, 1141.610086, -1800]
     top: [-1.304348, 41.895113, -20]
     segments: [{type: riser, length_m: 2300, element_length_m: 50}]
     top_refinement: {length_m: 100, element_length_m: 5}
-    touchdown_refinement: {length_m: 50, element_length_m: 5}
+    touchdown_refinement: {length_m: 100, element_length_m: 5}
   - name: rp09   # riser, +y side
     anchor: [-23.73517, 1141.610086, -1800]
     top: [1.304348, 41.895113, -20]
     segments: [{type: riser, length_m: 2300, element_length_m: 50}]
     top_refinement: {length_m: 100, element_length_m: 5}
-    touchdown_refinement: {length_m: 50, element_length_m: 5}
+    touchdown_refinement: {length_m: 100, element_length_m: 5}
   - name: up05   # umbilical, +y side
     anchor: [-71.153611, 1139.330759, -1800]
     top: [3.913043, 41.895113, -20]
     segments: [{type: umbilical, length_m: 2300, element_length_m: 50}]
     top_refinement: {length_m: 100, element_length_m: 5}
-    touchdown_refinement: {length_m: 50, element_length_m: 5}
+    touchdown_refinement: {length_m: 100, element_length_m: 5}
   - name: rp10   # riser, +y side
     anchor: [-118.416466, 1134.776829, -1800]
     top: [6.521739, 41.895113, -20]
     segments: [{type: riser, length_m: 2300, element_length_m: 50}]
     top_refinement: {length_m: 100, element_length_m: 5}
-    touchdown_refinement: {length_m: 50, element_length_m: 5}
+    touchdown_refinement: {length_m: 100, element_length_m: 5}
   - name: up06   # umbilical, +y side
     anchor: [-165.420366, 1127.957734, -1800]
     top: [9.130435, 41.895113, -20]
     segments: [{type: umbilical, length_m: 2300, element_length_m: 50}]
     top_refinement: {length_m: 100, element_length_m: 5}
-    touchdown_refinement: {length_m: 50, element_length_m: 5}
+    touchdown_refinement: {length_m: 100, element_length_m: 5}
   - name: rp11   # riser, +y side
     anchor: [-212.062484, 1118.887609, -1800]
     top: [11.73913, 41.895113, -20]
     segments: [{type: riser, length_m: 2300, element_length_m: 50}]
     top_refinement: {length_m: 100, element_length_m: 5}
-    touchdown_refinement: {length_m: 50, element_length_m: 5}
+    touchdown_refinement: {length_m: 100, element_length_m: 5}
   - name: rp12   # riser, +y side
     anchor: [-258.240739, 1107.585253, -1800]
     top: [14.347826, 41.895113, -20]
     segments: [{type: riser, length_m: 2300, element_length_m: 50}]
     top_refinement: {length_m: 100, element_length_m: 5}
-    touchdown_refinement: {length_m: 50, element_length_m: 5}
+    touchdown_refinement: {length_m: 100, element_length_m: 5}
   - name: up07   # umbilical, +y side
     anchor: [-303.854012, 1094.074091, -1800]
     top: [16.956522, 41.895113, -20]
     segments: [{type: umbilical, length_m: 2300, element_length_m: 50}]
     top_refinement: {length_m: 100, element_length_m: 5}
-    touchdown_refinement: {length_m: 50, element_length_m: 5}
+    touchdown_refinement: {length_m: 100, element_length_m: 5}
   - name: rp13   # riser, +y side
     anchor: [-348.802356, 1078.382127, -1800]
     top: [19.565217, 41.895113, -20]
     segments: [{type: riser, length_m: 2300, element_length_m: 50}]
     top_refinement: {length_m: 100, element_length_m: 5}
-    touchdown_refinement: {length_m: 50, element_length_m: 5}
+    touchdown_refinement: {length_m: 100, element_length_m: 5}
   - name: rp14   # riser, +y side
     anchor: [-392.987202, 1060.541886, -1800]
     top: [22.173913, 41.895113, -20]
     segments: [{type: riser, length_m: 2300, element_length_m: 50}]
     top_refinement: {length_m: 100, element_length_m: 5}
-    touchdown_refinement: {length_m: 50, element_length_m: 5}
+    touchdown_refinement: {length_m: 100, element_length_m: 5}
   - name: up08   # umbilical, +y side
     anchor: [-436.311564, 1040.590344, -1800]
     top: [24.782609, 41.895113, -20]
     segments: [{type: umbilical, length_m: 2300, element_length_m: 50}]
     top_refinement: {length_m: 100, element_length_m: 5}
-    touchdown_refinement: {length_m: 50, element_length_m: 5}
+    touchdown_refinement: {length_m: 100, element_length_m: 5}
   - name: rp15   # riser, +y side
     anchor: [-478.680237, 1018.568853, -1800]
     top: [27.391304, 41.895113, -20]
     segments: [{type: riser, length_m: 2300, element_length_m: 50}]
     top_refinement: {length_m: 100, element_length_m: 5}
-    touchdown_refinement: {length_m: 50, element_length_m: 5}
+    touchdown_refinement: {length_m: 100, element_length_m: 5}
   - name: up09   # umbilical, +y side
     anchor: [-520, 994.523057, -1800]
     top: [30, 41.895113, -20]
     segments: [{type: umbilical, length_m: 2300, element_length_m: 50}]
     top_refinement: {length_m: 100, element_length_m: 5}
-    touchdown_refinement: {length_m: 50, element_length_m: 5}
+    touchdown_refinement: {length_m: 100, element_length_m: 5}
   - name: rs01   # riser, -y side
     anchor: [520, -994.523057, -1800]
     top: [-30, -41.895113, -20]
     segments: [{type: riser, length_m: 2300, element_length_m: 50}]
     top_refinement: {length_m: 100, element_length_m: 5}
-    touchdown_refinement: {length_m: 50, element_length_m: 5}
+    touchdown_refinement: {length_m: 100, element_length_m: 5}
+    profile: true   # range graph of this riser (profile_/envelope_ files)
   - name: rs02   # riser, -y side
     anchor: [476.776447, -1019.614106, -1800]
     top: [-27.272727, -41.895113, -20]
     segments: [{type: riser, length_m: 2300, element_length_m: 50}]
     top_refinement: {length_m: 100, element_length_m: 5}
-    touchdown_refinement: {length_m: 50, element_length_m: 5}
+    touchdown_refinement: {length_m: 100, element_length_m: 5}
   - name: us01   # umbilical, -y side
     anchor: [432.41106, -1042.490308, -1800]
     top: [-24.545455, -41.895113, -20]
     segments: [{type: umbilical, length_m: 2300, element_length_m: 50}]
     top_refinement: {length_m: 100, element_length_m: 5}
-    touchdown_refinement: {length_m: 50, element_length_m: 5}
+    touchdown_refinement: {length_m: 100, element_length_m: 5}
   - name: rs03   # riser, -y side
     anchor: [387.010519, -1063.099839, -1800]
     top: [-21.818182, -41.895113, -20]
     segments: [{type: riser, length_m: 2300, element_length_m: 50}]
     top_refinement: {length_m: 100, element_length_m: 5}
-    touchdown_refinement: {length_m: 50, element_length_m: 5}
+    touchdown_refinement: {length_m: 100, element_length_m: 5}
   - name: rs04   # riser, -y side
     anchor: [340.683851, -1081.396013, -1800]
     top: [-19.090909, -41.895113, -20]
     segments: [{type: riser, length_m: 2300, element_length_m: 50}]
     top_refinement: {length_m: 100, element_length_m: 5}
-    touchdown_refinement: {length_m: 50, element_length_m: 5}
+    touchdown_refinement: {length_m: 100, element_length_m: 5}
   - name: us02   # umbilical, -y side
     anchor: [293.542176, -1097.337384, -1800]
     top: [-16.363636, -41.895113, -20]
     segments: [{type: umbilical, length_m: 2300, element_length_m: 50}]
     top_refinement: {length_m: 100, element_length_m: 5}
-    touchdown_refinement: {length_m: 50, element_length_m: 5}
+    touchdown_refinement: {length_m: 100, element_length_m: 5}
   - name: rs05   # riser, -y side
     anchor: [245.698465, -1110.887838, -1800]
     top: [-13.636364, -41.895113, -20]
     segments: [{type: riser, length_m: 2300, element_length_m: 50}]
     top_refinement: {length_m: 100, element_length_m: 5}
-    touchdown_refinement: {length_m: 50, element_length_m: 5}
+    touchdown_refinement: {length_m: 100, element_length_m: 5}
   - name: rs06   # riser, -y side
     anchor: [197.267278, -1122.01668, -1800]
     top: [-10.909091, -41.895113, -20]
     segments: [{type: riser, length_m: 2300, element_length_m: 50}]
     top_refinement: {length_m: 100, element_length_m: 5}
-    touchdown_refinement: {length_m: 50, element_length_m: 5}
+    touchdown_refinement: {length_m: 100, element_length_m: 5}
   - name: us03   # umbilical, -y side
     anchor: [148.364504, -1130.698699, -1800]
     top: [-8.181818, -41.895113, -20]
     segments: [{type: umbilical, length_m: 2300, element_length_m: 50}]
     top_refinement: {length_m: 100, element_length_m: 5}
-    touchdown_refinement: {length_m: 50, element_length_m: 5}
+    touchdown_refinement: {length_m: 100, element_length_m: 5}
   - name: rs07   # riser, -y side
     anchor: [99.107102, -1136.914228, -1800]
     top: [-5.454545, -41.895113, -20]
     segments: [{type: riser, length_m: 2300, element_length_m: 50}]
     top_refinement: {length_m: 100, element_length_m: 5}
-    touchdown_refinement: {length_m: 50, element_length_m: 5}
+    touchdown_refinement: {length_m: 100, element_length_m: 5}
   - name: rs08   # riser, -y side
     anchor: [49.612835, -1140.649186, -1800]
     top: [-2.727273, -41.895113, -20]
     segments: [{type: riser, length_m: 2300, element_length_m: 50}]
     top_refinement: {length_m: 100, element_length_m: 5}
-    touchdown_refinement: {length_m: 50, element_length_m: 5}
+    touchdown_refinement: {length_m: 100, element_length_m: 5}
   - name: us04   # umbilical, -y side
     anchor: [0, -1141.895113, -1800]
     top: [0, -41.895113, -20]
     segments: [{type: umbilical, length_m: 2300, element_length_m: 50}]
     top_refinement: {length_m: 100, element_length_m: 5}
-    touchdown_refinement: {length_m: 50, element_length_m: 5}
+    touchdown_refinement: {length_m: 100, element_length_m: 5}
   - name: rs09   # riser, -y side
     anchor: [-49.612835, -1140.649186, -1800]
     top: [2.727273, -41.895113, -20]
     segments: [{type: riser, length_m: 2300, element_length_m: 50}]
     top_refinement: {length_m: 100, element_length_m: 5}
-    touchdown_refinement: {length_m: 50, element_length_m: 5}
+    touchdown_refinement: {length_m: 100, element_length_m: 5}
   - name: rs10   # riser, -y side
     anchor: [-99.107102, -1136.914228, -1800]
     top: [5.454545, -41.895113, -20]
     segments: [{type: riser, length_m: 2300, element_length_m: 50}]
     top_refinement: {length_m: 100, element_length_m: 5}
-    touchdown_refinement: {length_m: 50, element_length_m: 5}
+    touchdown_refinement: {length_m: 100, element_length_m: 5}
   - name: us05   # umbilical, -y side
     anchor: [-148.364504, -1130.698699, -1800]
     top: [8.181818, -41.895113, -20]
     segments: [{type: umbilical, length_m: 2300, element_length_m: 50}]
     top_refinement: {length_m: 100, element_length_m: 5}
-    touchdown_refinement: {length_m: 50, element_length_m: 5}
+    touchdown_refinement: {length_m: 100, element_length_m: 5}
   - name: rs11   # riser, -y side
     anchor: [-197.267278, -1122.01668, -1800]
     top: [10.909091, -41.895113, -20]
     segments: [{type: riser, length_m: 2300, element_length_m: 50}]
     top_refinement: {length_m: 100, element_length_m: 5}
-    touchdown_refinement: {length_m: 50, element_length_m: 5}
+    touchdown_refinement: {length_m: 100, element_length_m: 5}
   - name: rs12   # riser, -y side
     anchor: [-245.698465, -1110.887838, -1800]
     top: [13.636364, -41.895113, -20]
     segments: [{type: riser, length_m: 2300, element_length_m: 50}]
     top_refinement: {length_m: 100, element_length_m: 5}
-    touchdown_refinement: {length_m: 50, element_length_m: 5}
+    touchdown_refinement: {length_m: 100, element_length_m: 5}
   - name: us06   # umbilical, -y side
     anchor: [-293.542176, -1097.337384, -1800]
     top: [16.363636, -41.895113, -20]
     segments: [{type: umbilical, length_m: 2300, element_length_m: 50}]
     top_refinement: {length_m: 100, element_length_m: 5}
-    touchdown_refinement: {length_m: 50, element_length_m: 5}
+    touchdown_refinement: {length_m: 100, element_length_m: 5}
   - name: rs13   # riser, -y side
     anchor: [-340.683851, -1081.396013, -1800]
     top: [19.090909, -41.895113, -20]
     segments: [{type: riser, length_m: 2300, element_length_m: 50}]
     top_refinement: {length_m: 100, element_length_m: 5}
-    touchdown_refinement: {length_m: 50, element_length_m: 5}
+    touchdown_refinement: {length_m: 100, element_length_m: 5}
   - name: rs14   # riser, -y side
     anchor: [-387.010519, -1063.099839, -1800]
     top: [21.818182, -41.895113, -20]
     segments: [{type: riser, length_m: 2300, element_length_m: 50}]
     top_refinement: {length_m: 100, element_length_m: 5}
-    touchdown_refinement: {length_m: 50, element_length_m: 5}
+    touchdown_refinement: {length_m: 100, element_length_m: 5}
   - name: us07   # umbilical, -y side
     anchor: [-432.41106, -1042.490308, -1800]
     top: [24.545455, -41.895113, -20]
     segments: [{type: umbilical, length_m: 2300, element_length_m: 50}]
     top_refinement: {length_m: 100, element_length_m: 5}
-    touchdown_refinement: {length_m: 50, element_length_m: 5}
+    touchdown_refinement: {length_m: 100, element_length_m: 5}
   - name: rs15   # riser, -y side
     anchor: [-476.776447, -1019.614106, -1800]
     top: [27.272727, -41.895113, -20]
     segments: [{type: riser, length_m: 2300, element_length_m: 50}]
     top_refinement: {length_m: 100, element_length_m: 5}
-    touchdown_refinement: {length_m: 50, element_length_m: 5}
+    touchdown_refinement: {length_m: 100, element_length_m: 5}
   - name: us08   # umbilical, -y side
     anchor: [-520, -994.523057, -1800]
     top: [30, -41.895113, -20]
     segments: [{type: umbilical, length_m: 2300, element_length_m: 50}]
     top_refinement: {length_m: 100, element_length_m: 5}
-    touchdown_refinement: {length_m: 50, element_length_m: 5}
+    touchdown_refinement: {length_m: 100, element_length_m: 5}
 
 hull:
   name: hull
@@ -527,6 +537,8 @@ analysis:
   output_interval_s: 0.5
   start: catenary       # catenary = the paper's timing runs (no static pre-analysis); statics = equilibrium first
   coupling: {type: wkc, line_substeps: 1}
-  # The paper's fixed step: a step whose Newton iteration fails stops the run (with the line, node and
-  # time) instead of being halved; the same setting for every coupling keeps the runs comparable.
-  newton: {max_step_cuts: 0}
+  # The paper's fixed step, except where Newton fails: such a step is halved, at most 4 times (to
+  # 0.625 ms), and the run goes on at 0.01 s; the cuts are counted in summary.json and Table 4. They
+  # happen where a slack stretch of a riser is pulled taut again (docs/case-study.md). The same setting
+  # for every coupling keeps the runs comparable.
+  newton: {max_step_cuts: 4}
