@@ -47,6 +47,31 @@ TEST(Cli, BadInputReportsEveryProblemWithLineAndWritesNothing) {
   EXPECT_EQ(RunCli("validate " + Data("does_not_exist.yaml")).exit_code, 2);
 }
 
+// --dt overrides analysis.dt_s after the file's checks, so the rule that the kinematics time grid is a
+// multiple of the step (environment.waves.kinematics_interval_s) is checked again for it: exit 2,
+// nothing written; a --dt that divides the interval runs.
+TEST(Cli, DtOverrideMustDivideTheKinematicsInterval) {
+  const fs::path d = TempDir("dt_grid");
+  std::string text = ReadFile(fps::test::SourcePath("scenarios/taut_mooring.yaml"));
+  const std::string waves = "  waves:\n    stretching: wheeler\n";
+  const auto at = text.find(waves);
+  ASSERT_NE(at, std::string::npos);
+  text.insert(at + waves.size(), "    kinematics_interval_s: 0.1\n");
+  const fs::path scenario = d / "grid.yaml";
+  fps::test::WriteFile(scenario, text);
+  const fs::path out = d / "out";
+  const Result bad = RunCli("run " + scenario.string() + " --dt 0.03 --duration 0.3 --quiet --out " + out.string());
+  EXPECT_EQ(bad.exit_code, 2) << bad.out;
+  EXPECT_NE(bad.out.find("--dt"), std::string::npos) << bad.out;
+  EXPECT_NE(bad.out.find("kinematics_interval_s = 0.1 s must be a multiple of the time step, got 0.03"),
+            std::string::npos)
+      << bad.out;
+  EXPECT_FALSE(fs::exists(out));
+  const Result good = RunCli("run " + scenario.string() + " --dt 0.05 --duration 0.3 --quiet --out " + out.string());
+  EXPECT_EQ(good.exit_code, 0) << good.out;
+  fs::remove_all(d);
+}
+
 TEST(Cli, RunWritesParseableOutputsAndExpandedScenarioRoundTrips) {
   const fs::path out = TempDir("run");
   const Result r = RunCli("run " + Data("small_chain.yaml") + " --out " + out.string() + " --quiet");

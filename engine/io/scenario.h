@@ -275,4 +275,9 @@ struct Scenario {
   }
 };
 
+// interval_s is a positive multiple n >= 1 of dt_s within a relative 1e-9 (the grid times of
+// environment.waves.kinematics_interval_s must be step times; 1e-9 is far above the rounding of a
+// decimal such as 0.1 / 0.01 and far below any real mismatch).
+bool IsStepMultiple(double interval_s, double dt_s);
+
 }  // namespace fps::engine

@@ -18,6 +18,14 @@
 #include "engine/io/yaml_reader.h"
 
 namespace fps::engine {
+
+bool IsStepMultiple(double interval_s, double dt_s) {
+  constexpr double kMultipleTolerance = 1e-9;
+  const double ratio = interval_s / dt_s;
+  const double n = std::round(ratio);
+  return n >= 1.0 && std::abs(ratio - n) <= kMultipleTolerance * ratio;
+}
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -747,12 +755,9 @@ class Loader {
   // a relative 1e-9 (the grid times must be step times; 1e-9 is far above the rounding of a decimal
   // such as 0.1 / 0.01 and far below any real mismatch).
   void CheckKinematicsInterval() {
-    constexpr double kMultipleTolerance = 1e-9;
     const double iv = s_.environment.kinematics_interval_s, dt = s_.analysis.dt_s;
     if (!interval_ok_ || iv == 0.0 || !(dt > 0.0)) return;
-    const double ratio = iv / dt;
-    const double n = std::round(ratio);
-    if (n >= 1.0 && std::abs(ratio - n) <= kMultipleTolerance * ratio) return;
+    if (IsStepMultiple(iv, dt)) return;
     sink_.Add("environment.waves.kinematics_interval_s", interval_mark_,
               "must be 0 or a positive multiple of analysis.dt_s = " + Num(dt) +
                   " (within 1e-9 relative), got " + Num(iv));

@@ -173,6 +173,14 @@ ResolvedWindow ApplyOverrides(const Args& a, Scenario* sc) {
   if (a.dt) {
     if (*a.dt > 0) sc->analysis.dt_s = *a.dt;
     else problems.push_back({"--dt", "must be > 0, got " + std::to_string(*a.dt), "", 0});
+    const double iv = sc->environment.kinematics_interval_s;
+    if (*a.dt > 0 && iv > 0.0 && !engine::IsStepMultiple(iv, *a.dt)) {
+      char what[200];
+      std::snprintf(what, sizeof what,
+                    "environment.waves.kinematics_interval_s = %g s must be a multiple of the time step, got %g",
+                    iv, *a.dt);
+      problems.push_back({"--dt", what, "", 0});
+    }
   }
   if (a.coupling) {
     const std::vector<std::pair<std::string, engine::CouplingKind>> kinds = {
