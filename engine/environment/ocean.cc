@@ -21,7 +21,6 @@ void Ocean::Kinematics(std::span<const Vec3> p, double t_s, FieldScale scale, st
              "p=" << p.size() << " u=" << u.size() << " a=" << a.size());
   AiryWaves::Workspace ws(
       waves_, ThreadCosSinBuffer(AiryWaves::kWorkspacePerComponent * waves_.padded_components()));
-  const bool moving = current_reference_ == CurrentReference::kInstantaneousSurface;
   // With a kinematics tolerance the elevation is not computed below the wave zone (z_b), so there the
   // current is read at the mean depth; the reference moves from the mean level to the instantaneous
   // surface over the band z_b < z < z_b + kCurrentBlendFraction |z_b| (weight 0 to 1), keeping the
@@ -35,17 +34,21 @@ void Ocean::Kinematics(std::span<const Vec3> p, double t_s, FieldScale scale, st
       a[i].setZero();
       continue;
     }
-    double shift = 0.0;  // how far the profile is moved up: weight * eta
-    if (moving && w.eta_known) {
-      const double weight =
-          std::isfinite(z_b) && band > 0.0 ? std::clamp((p[i].z() - z_b) / band, 0.0, 1.0) : 1.0;
-      shift = weight * w.eta_m;
-    }
-    // CurrentProfile::Velocity takes an elevation whose depth is d = -z_eff: z - η puts d = η - z.
-    const double z_eff = p[i].z() - shift;
-    u[i] = w.u + scale.current * current_.Velocity(z_eff);
+    u[i] = w.u + CurrentAt(p[i], w.eta_known, w.eta_m, z_b, band, scale.current);
     a[i] = w.a;
   }
+}
+
+Vec3 Ocean::CurrentAt(const Vec3& p, bool eta_known, double eta_m, double z_b, double band,
+                       double current_scale) const {
+  double shift = 0.0;  // how far the profile is moved up: weight * eta
+  if (current_reference_ == CurrentReference::kInstantaneousSurface && eta_known) {
+    const double weight =
+        std::isfinite(z_b) && band > 0.0 ? std::clamp((p.z() - z_b) / band, 0.0, 1.0) : 1.0;
+    shift = weight * eta_m;
+  }
+  // CurrentProfile::Velocity takes an elevation whose depth is d = -z_eff: z - η puts d = η - z.
+  return current_scale * current_.Velocity(p.z() - shift);
 }
 
 void Ocean::SampleWaves(std::span<const Vec3> p, double t_s, double wave_scale, double wave_scale_rate,
@@ -62,7 +65,6 @@ void Ocean::CompleteKinematics(std::span<const Vec3> p, std::span<const WaveStat
   FPS_DEMAND(waves.size() == p.size() && u.size() == p.size() && a.size() == p.size(),
              "p=" << p.size() << " waves=" << waves.size() << " u=" << u.size() << " a=" << a.size());
   // The second half of Kinematics, with the wave part given.
-  const bool moving = current_reference_ == CurrentReference::kInstantaneousSurface;
   const double z_b = waves_.WaveZoneBottom(scale.waves);
   const double band = kCurrentBlendFraction * std::abs(z_b);
   for (std::size_t i = 0; i < p.size(); ++i) {
@@ -72,14 +74,7 @@ void Ocean::CompleteKinematics(std::span<const Vec3> p, std::span<const WaveStat
       a[i].setZero();
       continue;
     }
-    double shift = 0.0;
-    if (moving && w.eta_known) {
-      const double weight =
-          std::isfinite(z_b) && band > 0.0 ? std::clamp((p[i].z() - z_b) / band, 0.0, 1.0) : 1.0;
-      shift = weight * w.eta_m;
-    }
-    const double z_eff = p[i].z() - shift;
-    u[i] = w.u + scale.current * current_.Velocity(z_eff);
+    u[i] = w.u + CurrentAt(p[i], w.eta_known, w.eta_m, z_b, band, scale.current);
     a[i] = w.a;
   }
 }

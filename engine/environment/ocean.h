@@ -56,6 +56,11 @@ class Ocean final : public FluidField {
   double density_kg_m3() const { return density_kg_m3_; }
 
  private:
+  // The current at a wet point p, read at the depth below the surface that Kinematics describes:
+  // eta_known/eta_m the (scaled) elevation above p, z_b/band the wave zone's bottom and blend band.
+  Vec3 CurrentAt(const Vec3& p, bool eta_known, double eta_m, double z_b, double band,
+                 double current_scale) const;
+
   AiryWaves waves_;
   CurrentProfile current_;
   CurrentReference current_reference_;
