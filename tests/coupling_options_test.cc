@@ -550,5 +550,52 @@ TEST(NewtonTangentReuse, ContractingIterationsKeepTheFactorisationAndFindTheSame
   }
 }
 
+// The contraction-estimate convergence test (analysis.newton.convergence_test) and strong coupling's
+// hull rows in force and length units (StrongCoupling::Norms) stop Newton earlier, not elsewhere:
+// 200 steps of the moored semisubmersible in waves, in weak and condensed strong coupling, stay within
+// the Newton tolerance's reach of the same run converged tightly (TightNewton), as the default test
+// does, and in fewer iterations.
+TEST(NewtonConvergenceTest, ContractionEstimateFindsTheTightRootInFewerIterations) {
+  for (CouplingKind kind : {CouplingKind::kWkc, CouplingKind::kStcCondensed}) {
+    SerialRunner serial;
+    Scenario tight = WaveCase(kind, 0.05);
+    tight.analysis.newton.displacement_tolerance_m = 1e-10;
+    tight.analysis.newton.residual_tolerance = 1e-9;
+    Scenario plain = WaveCase(kind, 0.05);
+    Scenario estimate = plain;
+    estimate.analysis.newton.convergence_test = NewtonConvergenceTest::kContractionEstimate;
+    FloatingSystem t(tight, &serial), a(plain, &serial), b(estimate, &serial);
+    for (FloatingSystem* f : {&t, &a, &b}) {
+      ASSERT_TRUE(f->SolveStatics().converged);
+      f->StartDynamics();
+    }
+    double worst[2] = {0.0, 0.0}, worst_rad[2] = {0.0, 0.0};
+    long iterations[2] = {0, 0};
+    for (int n = 0; n < 200; ++n) {
+      ASSERT_TRUE(t.Step(0.05).ok) << "step " << n;
+      int k = 0;
+      for (FloatingSystem* f : {&a, &b}) {
+        const CoupledStepReport r = f->Step(0.05);
+        ASSERT_TRUE(r.ok) << "step " << n;
+        iterations[k] += r.newton_iterations;
+        worst[k] = std::max(worst[k], (f->hull_state().position - t.hull_state().position).cwiseAbs().maxCoeff());
+        worst_rad[k] = std::max(worst_rad[k], (f->hull_state().euler - t.hull_state().euler).cwiseAbs().maxCoeff());
+        ++k;
+      }
+    }
+    std::printf("coupling %d vs tight: increment test %.3e m %.3e rad (%ld iterations), contraction "
+                "estimate %.3e m %.3e rad (%ld iterations)\n", static_cast<int>(kind), worst[0], worst_rad[0],
+                iterations[0], worst[1], worst_rad[1], iterations[1]);
+    constexpr double kSameRoot_m = 1e-5;  // 10x the increment tolerance, as above
+    // The same at a fairlead 30 m from the CG (this hull's columns are 20-40 m out).
+    constexpr double kSameRoot_rad = kSameRoot_m / 30.0;
+    for (int k = 0; k < 2; ++k) {
+      EXPECT_LE(worst[k], kSameRoot_m) << static_cast<int>(kind) << " test " << k;
+      EXPECT_LE(worst_rad[k], kSameRoot_rad) << static_cast<int>(kind) << " test " << k;
+    }
+    EXPECT_LT(iterations[1], iterations[0]) << static_cast<int>(kind);
+  }
+}
+
 }  // namespace
 }  // namespace fps::engine

@@ -437,6 +437,120 @@ TYPED_TEST(NewmarkFamilyTest, ModifiedNewtonConvergesLinearly) {
   EXPECT_GT(iterations[1], iterations[0]);
 }
 
+// (3c) The contraction-estimate convergence test (NewtonSettings::kContractionEstimate) accepts a
+// state whose error it bounds by θ/(1-θ) |δ|: from 60 states along a hardening-spring trajectory
+// (0.05 s steps, amplitudes up to 1 m), one step with the engineering tolerances (1e-6 m, 1e-6
+// relative residual) lands within displacement_tolerance of the same step converged to round-off,
+// as with the increment test, and in fewer iterations in all: the increment test needs one more
+// correction to see that the last one was small.
+TYPED_TEST(NewmarkFamilyTest, ContractionEstimateBoundsTheErrorInFewerIterations) {
+  const NewmarkParams scheme = TypeParam::Params();
+  const SdofParams p = Hardening();
+  const double dt = kHardeningStep_s;
+  NewtonSettings increment;  // the defaults: 1e-6 m, 1e-6 relative residual
+  NewtonSettings estimate = increment;
+  estimate.convergence_test = NewtonSettings::ConvergenceTest::kContractionEstimate;
+  // The reference trajectory, converged to round-off.
+  SdofOscillator ref_sys(p);
+  NewmarkIntegrator ref;
+  ASSERT_TRUE(ref.Initialize(&ref_sys, scheme, ToRoundoff(false), Eigen::VectorXd::Constant(1, 1.0),
+                             Eigen::VectorXd::Zero(1), 0.0));
+  int iterations[2] = {0, 0};
+  double worst[2] = {0.0, 0.0};
+  constexpr int kStates = 60;
+  for (int n = 0; n < kStates; ++n) {
+    const Eigen::VectorXd d0 = ref.d(), v0 = ref.v();
+    const double t0 = ref.time();
+    // The round-off step from this state, started as the two below are (Initialize's a_0).
+    SdofOscillator exact_sys(p);
+    NewmarkIntegrator exact;
+    ASSERT_TRUE(exact.Initialize(&exact_sys, scheme, ToRoundoff(false), d0, v0, t0));
+    ASSERT_TRUE(exact.Step(dt).ok());
+    for (int k = 0; k < 2; ++k) {
+      SdofOscillator sys(p);
+      NewmarkIntegrator integ;
+      ASSERT_TRUE(integ.Initialize(&sys, scheme, k == 0 ? increment : estimate, d0, v0, t0));
+      const StepResult r = integ.Step(dt);
+      ASSERT_TRUE(r.ok()) << "state " << n << " " << ToString(r.status);
+      worst[k] = std::max(worst[k], std::abs(integ.d()(0) - exact.d()(0)));
+      iterations[k] += r.iterations;
+    }
+    ASSERT_TRUE(ref.Step(dt).ok());
+  }
+  std::printf("%-20s %d states: iterations increment %d, estimate %d; worst |d - d*| %.2e, %.2e m\n",
+              TypeParam::kName, kStates, iterations[0], iterations[1], worst[0], worst[1]);
+  for (double w : worst) EXPECT_LE(w, increment.displacement_tolerance);
+  EXPECT_LT(iterations[1], iterations[0]);
+}
+
+// (3d) A tangent kept across steps (NewtonSettings::keep_tangent, with the contraction-estimate
+// test): on a forced, damped hardening spring at 0.01 s, 400 steps, the factorisation is renewed only
+// when an iteration stops contracting tenfold, far less often than once per step. Each step stops
+// within the 1e-6 m tolerance of its root, not 1e-13 as full Newton's extra iteration gives, so the
+// trajectories drift apart by the accumulated tolerance; that drift must stay far below the time
+// step's own error (the same run at dt/2): at most kNewtonShareOfStepError of it. At 0.05 s, where
+// the spring's tangent changes by up to 11x over a cycle, the kept tangent is renewed, and every step
+// still converges. A step of another size renews it at once.
+TYPED_TEST(NewmarkFamilyTest, KeptTangentFactorisesRarelyAndStaysFarWithinTheStepError) {
+  const NewmarkParams scheme = TypeParam::Params();
+  SdofParams p = Hardening();
+  const double w = p.natural_frequency_rad_s();
+  p.damping_N_s_m = 2.0 * 0.05 * std::sqrt(p.stiffness_N_m * p.mass_kg);
+  p.force_amplitude_N = 2.0e5;
+  p.force_frequency_rad_s = 0.6 * w;
+  constexpr double kDt = 0.01;
+  constexpr int kSteps = 400;
+  NewtonSettings full;  // increment test, new tangent every step
+  NewtonSettings kept = full;
+  kept.keep_tangent = true;
+  kept.reuse_contraction = 0.1;
+  kept.convergence_test = NewtonSettings::ConvergenceTest::kContractionEstimate;
+  const Eigen::VectorXd d0 = Eigen::VectorXd::Constant(1, 0.5), v0 = Eigen::VectorXd::Zero(1);
+  SdofOscillator sa(p), sb(p), sh(p);
+  NewmarkIntegrator a, b, half;
+  ASSERT_TRUE(a.Initialize(&sa, scheme, full, d0, v0, 0.0));
+  ASSERT_TRUE(b.Initialize(&sb, scheme, kept, d0, v0, 0.0));
+  ASSERT_TRUE(half.Initialize(&sh, scheme, ToRoundoff(false), d0, v0, 0.0));
+  double newton_drift = 0.0, step_error = 0.0;
+  int it_a = 0, it_b = 0;
+  for (int n = 0; n < kSteps; ++n) {
+    const StepResult ra = a.Step(kDt), rb = b.Step(kDt);
+    ASSERT_TRUE(ra.ok() && rb.ok()) << "step " << n;
+    ASSERT_TRUE(half.Step(0.5 * kDt).ok() && half.Step(0.5 * kDt).ok());
+    it_a += ra.iterations;
+    it_b += rb.iterations;
+    newton_drift = std::max(newton_drift, std::abs(a.d()(0) - b.d()(0)));
+    step_error = std::max(step_error, std::abs(a.d()(0) - half.d()(0)));
+  }
+  std::printf("%-20s kept tangent: %lld factorisations in %d steps (full Newton %lld); iterations %d "
+              "vs %d; max |d diff| %.2e m, time-step error (dt vs dt/2) %.2e m\n", TypeParam::kName,
+              b.factorisations(), kSteps, a.factorisations(), it_b, it_a, newton_drift, step_error);
+  // 5 %: the Newton tolerance may add at most a twentieth to the error the time step already makes.
+  constexpr double kNewtonShareOfStepError = 0.05;
+  EXPECT_LE(newton_drift, kNewtonShareOfStepError * step_error);
+  EXPECT_GE(a.factorisations(), kSteps);
+  EXPECT_LE(b.factorisations(), kSteps / 4);
+  const long long before = b.factorisations();
+  ASSERT_TRUE(b.Step(0.5 * kDt).ok());
+  EXPECT_GT(b.factorisations(), before) << "a tangent made for another dt must not be kept";
+
+  // The large step on the strongly nonlinear spring: renewals happen (never more than full Newton
+  // factorises), and every step converges.
+  SdofOscillator sc(Hardening()), sf(Hardening());
+  NewmarkIntegrator c, f;
+  ASSERT_TRUE(c.Initialize(&sc, scheme, kept, Eigen::VectorXd::Constant(1, 1.0), v0, 0.0));
+  ASSERT_TRUE(f.Initialize(&sf, scheme, full, Eigen::VectorXd::Constant(1, 1.0), v0, 0.0));
+  constexpr int kLargeSteps = 100;
+  for (int n = 0; n < kLargeSteps; ++n) {
+    ASSERT_TRUE(c.Step(kHardeningStep_s).ok()) << "step " << n;
+    ASSERT_TRUE(f.Step(kHardeningStep_s).ok()) << "step " << n;
+  }
+  std::printf("%-20s kept tangent at dt = %.2f s: %lld factorisations in %d steps (full Newton %lld)\n",
+              TypeParam::kName, kHardeningStep_s, c.factorisations(), kLargeSteps, f.factorisations());
+  EXPECT_GE(c.factorisations(), 2) << "the hardening spring's tangent must be renewed";
+  EXPECT_LT(c.factorisations(), f.factorisations());
+}
+
 // (4) Step cutting: with a single Newton correction allowed the large step cannot converge.
 TYPED_TEST(NewmarkFamilyTest, StepThatCannotConvergeIsCutOrFailsCleanly) {
   const NewmarkParams scheme = TypeParam::Params();

@@ -56,6 +56,8 @@ NewtonSettings NewtonFromSpec(const NewtonSpec& s) {
   n.modified = s.modified;
   n.reuse_contraction = s.reuse_contraction;
   n.max_step_cuts = s.max_step_cuts;
+  n.keep_tangent = s.keep_tangent;
+  n.convergence_test = s.convergence_test;
   return n;
 }
 

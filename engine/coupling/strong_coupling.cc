@@ -118,6 +118,12 @@ StrongCoupling::StrongCoupling(std::vector<LineSolver*> lines, std::vector<Vec3>
     for (int i = 0; i < n; ++i) system_offset_[i + 1] = system_offset_[i] + line_dofs(i);
   }
   hull_reference_force_ = std::max(1.0, 1e-6 * hull_->properties().mass_kg * 9.81);
+  {
+    const RigidBodyProperties& p = hull_->properties();
+    for (int k = 0; k < 3; ++k)
+      hull_gyration_m_[k] =
+          std::max(kMinGyrationRadius_m, std::sqrt(p.inertia_body_kg_m2(k, k) / p.mass_kg));
+  }
   if (options_.solver == StcSolver::kGlobal) {
     cholmod_ = std::make_unique<CholmodSolver>();
     BuildGlobalPattern();
@@ -592,8 +598,16 @@ NewtonNorms StrongCoupling::Norms(const Eigen::VectorXd& r, const Eigen::VectorX
     Exchange(
         4, [&](int i, double* x) { std::copy(norms_[i].begin(), norms_[i].end(), x); },
         [&](int i, const double* x) { std::copy(x, x + 4, norms_[i].begin()); });
-  const std::array<double, 4> hull =
-      SegmentNorms(r.data() + hull_offset_, dx != nullptr ? dx->data() + hull_offset_ : nullptr, 6);
+  // The hull's rotation rows in force and length units (hull_gyration_m_): moment / r_k and
+  // rotation increment × r_k, as the force at the radius of gyration that gives the same angular
+  // acceleration and the displacement of a point there (StrongCoupling's header).
+  double hr[6], hdx[6];
+  for (int k = 0; k < 6; ++k) {
+    const double L = k < 3 ? 1.0 : hull_gyration_m_[k - 3];
+    hr[k] = r[hull_offset_ + k] / L;
+    if (dx != nullptr) hdx[k] = (*dx)[hull_offset_ + k] * L;
+  }
+  const std::array<double, 4> hull = SegmentNorms(hr, dx != nullptr ? hdx : nullptr, 6);
   auto larger = [](double a, double m) { return a > m || (std::isnan(a) && !std::isnan(m)); };
   double sq = 0.0, m = -1.0, mi = 0.0;
   int worst = 0;

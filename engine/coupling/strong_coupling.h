@@ -196,8 +196,18 @@ class StrongCoupling final : public NewmarkSystem {
   void Solve(double* rhs) override;
   double ReferenceForce() const override;
   void AcceptStep() override;
+  // Newton's norms over every DOF. The hull's three rotation rows are put in the units of the others
+  // first: the moment residual divided by the hull's radius of gyration about that axis, r_k =
+  // sqrt(I_kk / m) (the force at r_k that gives the same angular acceleration), and the rotation
+  // increment multiplied by r_k (the displacement of a point at r_k). Without it a moment in N m was
+  // judged against the lines' reference force in N and a rotation in rad against the tolerance in m:
+  // the pitch moment had to fall below ~0.1 N m, which cost the case-study models a Newton iteration
+  // in most steps, while a rotation of 1e-6 rad (3e-5 m at a fairlead 30 m away) passed.
   NewtonNorms Norms(const Eigen::VectorXd& r, const Eigen::VectorXd* dx) override;
   bool AllFinite(const Eigen::VectorXd& x) override;
+
+  // Floor of r_k (a point-mass hull would otherwise give 0).
+  static constexpr double kMinGyrationRadius_m = 1.0;
 
  private:
   // Hull residual parts at the generalized state h (line reactions frozen in top_in_/top_g_).
@@ -230,6 +240,7 @@ class StrongCoupling final : public NewmarkSystem {
   int hull_offset_ = 0, num_dofs_ = 0;
   double t_ = 0.0;
   double hull_reference_force_ = 1.0;
+  double hull_gyration_m_[3] = {1.0, 1.0, 1.0};  // r_k of Norms
 
   GeneralizedHull h_;
   HullLoads loads_, loads_work_;

@@ -1,6 +1,7 @@
 #include "engine/integrators/newmark_family.h"
 
 #include <cmath>
+#include <limits>
 
 #include "engine/core/error.h"
 
@@ -10,6 +11,7 @@ namespace {
 // Backtracking halvings per Newton iteration (see Step): 2^-10 of a step is far below any useful
 // correction, and a normal, quadratically converging iteration never backtracks at all.
 constexpr int kMaxBacktracks = 10;
+constexpr double kInf = std::numeric_limits<double>::infinity();
 }  // namespace
 
 NewmarkParams NewmarkParams::Newmark(double beta, double gamma) {
@@ -94,6 +96,7 @@ bool NewmarkIntegrator::Initialize(NewmarkSystem* system, const NewmarkParams& p
                     &inertia_, &force_, &r_, &step_})
     vec->setZero(n);
   history_.reserve(newton_.max_iterations + 1);
+  tangent_valid_ = false;  // the factorisation is the mass matrix's
   d_ = d0;
   v_ = v0;
   t_ = t0;
@@ -138,17 +141,30 @@ StepResult NewmarkIntegrator::Step(double dt) {
   history_.clear();
   double inc = 0.0, last_norm2 = 0.0;
   bool failed = false;
+  // Iteration 0 needs a tangent, unless the one the last step ended with is kept (keep_tangent, same
+  // dt: the weights above depend on dt only).
+  const bool kept = newton_.keep_tangent && tangent_valid_ && tangent_dt_ == dt;
   for (int it = 0;; ++it) {
     abar_ = (1.0 - am) * a_ + am * an_;
-    // Iteration 0 always needs a tangent; later iterations first evaluate the residual alone (about
-    // a quarter of the cost) and assemble the tangent only if they have to iterate again. Modified
-    // Newton keeps the factorisation of iteration 0.
+    // Later iterations first evaluate the residual alone (about a quarter of the cost) and assemble
+    // the tangent only if they have to iterate again. Modified Newton keeps the factorisation of
+    // iteration 0.
+    const bool assemble = it == 0 && !kept;
+    if (assemble) {
+      tangent_valid_ = false;
+      ++factorisations_;
+    }
     if (!sys_->Evaluate(d_.data(), v_.data(), abar_.data(), inertia_.data(), force_.data(),
-                        it == 0 ? &w : nullptr)) {
+                        assemble ? &w : nullptr)) {
       res.status = StepResult::Status::kSingular;
       res.iterations = it;
       break;
     }
+    if (assemble) {
+      tangent_valid_ = true;
+      tangent_dt_ = dt;
+    }
+    bool backtracked = false;
     r_ = inertia_ + (1.0 - af) * force_ + af * gn_;
     // The norms of this residual and of the increment that led to it, in one call (one reduction
     // for a system split over processes).
@@ -165,6 +181,7 @@ StepResult NewmarkIntegrator::Step(double dt) {
     if (it > 0) {
       double lambda = 1.0;
       for (int bt = 0; bt < kMaxBacktracks && !(norms.residual_l2 < last_norm2); ++bt) {
+        backtracked = true;
         lambda *= 0.5;  // from λ to λ/2: move back by (λ/2) × step
         d_ -= lambda * step_;
         a_ -= (lambda * da_dd) * step_;
@@ -187,6 +204,8 @@ StepResult NewmarkIntegrator::Step(double dt) {
     const double norm2 = norms.residual_l2;
     const bool contracting =
         it > 0 && newton_.reuse_contraction > 0.0 && norm2 <= newton_.reuse_contraction * last_norm2;
+    // θ = |r_k|_2 / |r_{k-1}|_2 (0 for an exact solution; +inf from a zero residual that grew).
+    const double theta = it == 0 ? 0.0 : (norm2 == 0.0 ? 0.0 : (last_norm2 > 0.0 ? norm2 / last_norm2 : kInf));
     last_norm2 = norm2;
     const double rmax = norms.residual_max;
     const double fref = sys_->ReferenceForce();
@@ -199,7 +218,13 @@ StepResult NewmarkIntegrator::Step(double dt) {
       res.status = StepResult::Status::kNonFinite;
       break;
     }
-    if (it > 0 && inc <= newton_.displacement_tolerance &&
+    // The displacement part of the convergence test (NewtonSettings::convergence_test).
+    double error_estimate = inc;
+    if (newton_.convergence_test == NewtonSettings::ConvergenceTest::kContractionEstimate)
+      error_estimate = !backtracked && theta <= NewtonSettings::kMaxTrustedContraction
+                           ? theta / (1.0 - theta) * inc
+                           : kInf;
+    if (it > 0 && error_estimate <= newton_.displacement_tolerance &&
         res.residual_norm <= newton_.residual_tolerance) {
       res.status = StepResult::Status::kConverged;
       g_ = force_;
@@ -212,10 +237,15 @@ StepResult NewmarkIntegrator::Step(double dt) {
       res.status = StepResult::Status::kNotConverged;
       break;
     }
-    if (it > 0 && !newton_.modified && !contracting &&
-        !sys_->Evaluate(d_.data(), v_.data(), abar_.data(), inertia_.data(), force_.data(), &w)) {
-      res.status = StepResult::Status::kSingular;
-      break;
+    if (it > 0 && !newton_.modified && !contracting) {
+      tangent_valid_ = false;
+      ++factorisations_;
+      if (!sys_->Evaluate(d_.data(), v_.data(), abar_.data(), inertia_.data(), force_.data(), &w)) {
+        res.status = StepResult::Status::kSingular;
+        break;
+      }
+      tangent_valid_ = true;
+      tangent_dt_ = dt;
     }
     r_ = -r_;
     sys_->Solve(r_.data());
@@ -225,6 +255,7 @@ StepResult NewmarkIntegrator::Step(double dt) {
     v_ += dv_dd * r_;
   }
   res.max_iterations = res.iterations;
+  tangent_valid_ = false;  // made at a state that did not converge (and a cut changes dt)
   // Failed: leave the start-of-step state in place.
   d_ = dn_;
   v_ = vn_;

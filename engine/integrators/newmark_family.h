@@ -84,6 +84,24 @@ struct NewtonSettings {
   // old tangent still contracts fast), and refreshes it otherwise. 0 = always refresh.
   double reuse_contraction = 0.0;
   int max_step_cuts = 6;
+  // Keep the factorisation across steps (needs reuse_contraction > 0): a step's first iteration
+  // solves with the tangent the previous step ended with, when it was made for the same step size
+  // (the tangent weights depend on dt only), instead of assembling and factorising a new one; the
+  // contraction test above then refreshes it in the first iteration that does not contract.
+  bool keep_tangent = false;
+  // The convergence test, at iteration k >= 1 (r_k the residual after the increment δ_{k-1}):
+  //   kIncrement:           |δ_{k-1}|_max <= displacement_tolerance and |r_k|_max / F_ref <= residual_tolerance;
+  //   kContractionEstimate: the same residual test, and the estimated error of d_k,
+  //                         θ/(1 - θ) |δ_{k-1}|_max <= displacement_tolerance with θ = |r_k|_2 / |r_{k-1}|_2,
+  //                         trusted for θ <= kMaxTrustedContraction and an iteration without
+  //                         backtracking. For an iteration contracting by θ the remaining error is at most
+  //                         θ/(1 - θ) times the last increment (the a-posteriori bound of a contraction
+  //                         mapping), so the state is accepted one iteration earlier than kIncrement
+  //                         accepts it, with the same bound on its error.
+  using ConvergenceTest = NewtonConvergenceTest;
+  ConvergenceTest convergence_test = ConvergenceTest::kIncrement;
+  // The largest contraction for which the estimate is trusted: at θ = 1/2 the bound equals the increment.
+  static constexpr double kMaxTrustedContraction = 0.5;
 };
 
 struct StepResult {
@@ -116,6 +134,9 @@ class NewmarkIntegrator {
 
   // Residual max-norms of every Newton iteration of the last Step (for convergence-rate tests).
   const std::vector<double>& residual_history() const { return history_; }
+  // Tangent assemblies + factorisations so far (Step's Evaluate calls with weights), for tests and
+  // reports of NewtonSettings::keep_tangent.
+  long long factorisations() const { return factorisations_; }
 
   double time() const { return t_; }
   const Eigen::VectorXd& d() const { return d_; }
@@ -135,6 +156,10 @@ class NewmarkIntegrator {
   Eigen::VectorXd abar_, inertia_, force_, r_;
   Eigen::VectorXd step_;                   // the last Newton increment (for the line search)
   std::vector<double> history_;
+  // The system's last factorisation was made by Step for a step of tangent_dt_ (keep_tangent).
+  bool tangent_valid_ = false;
+  double tangent_dt_ = 0.0;
+  long long factorisations_ = 0;
 };
 
 }  // namespace fps::engine

@@ -225,6 +225,9 @@ struct IntegratorSpec {
   double rho_inf = 0.8;  // generalized-alpha spectral radius at infinite frequency, [0, 1]
 };
 
+// analysis.newton.convergence_test (NewtonSettings::convergence_test has the equations).
+enum class NewtonConvergenceTest { kIncrement, kContractionEstimate };
+
 struct NewtonSpec {
   int max_iterations = 25;
   // Converged when the displacement increment's max-norm is below displacement_tolerance_m AND the
@@ -236,6 +239,9 @@ struct NewtonSpec {
   // previous one (NewtonSettings::reuse_contraction); 0 = full Newton.
   double reuse_contraction = 0.1;
   int max_step_cuts = 6;  // halve the step up to this many times when Newton does not converge
+  // Keep the factorisation across steps while it contracts by reuse_contraction (> 0 required).
+  bool keep_tangent = false;
+  NewtonConvergenceTest convergence_test = NewtonConvergenceTest::kIncrement;
 };
 
 struct StaticsSpec {

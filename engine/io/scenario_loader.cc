@@ -76,6 +76,9 @@ const std::vector<std::pair<std::string, LineEndKind>> kLineEnds = {
     {"pinned", LineEndKind::kPinned}, {"clamped", LineEndKind::kClamped}};
 const std::vector<std::pair<std::string, StartMode>> kStarts = {
     {"statics", StartMode::kStatics}, {"catenary", StartMode::kCatenary}};
+const std::vector<std::pair<std::string, NewtonConvergenceTest>> kConvergenceTests = {
+    {"increment", NewtonConvergenceTest::kIncrement},
+    {"contraction_estimate", NewtonConvergenceTest::kContractionEstimate}};
 
 template <class E>
 std::string WordOf(E value, const std::vector<std::pair<std::string, E>>& choices) {
@@ -737,6 +740,13 @@ class Loader {
                    Range::Closed(0.0, kMaxReuseContraction, "in [0, 0.5]"));
       // 0 is allowed: "never cut the step, fail at once" is a legitimate choice for a convergence study.
       n.ReadInt("max_step_cuts", nw.max_step_cuts, Need::kOptional, Range::AtLeast(0, ">= 0"));
+      n.ReadBool("keep_tangent", nw.keep_tangent);
+      n.ReadChoice("convergence_test", nw.convergence_test, kConvergenceTests);
+      // A kept factorisation is judged by its contraction: without that test it would never be renewed.
+      if (nw.keep_tangent && nw.reuse_contraction == 0.0)
+        sink_.Add(n.PathOf("keep_tangent"), n.MarkOf("keep_tangent"),
+                  "keep_tangent: true needs reuse_contraction > 0 (it decides when the kept factorisation "
+                  "is renewed), got reuse_contraction = 0");
       n.Finish();
     }
     {
@@ -1011,6 +1021,8 @@ std::string ExpandedScenarioYaml(const Scenario& s) {
   o << "    modified: " << Bool(a.newton.modified) << "\n";
   o << "    reuse_contraction: " << Num(a.newton.reuse_contraction) << "\n";
   o << "    max_step_cuts: " << a.newton.max_step_cuts << "\n";
+  o << "    keep_tangent: " << Bool(a.newton.keep_tangent) << "\n";
+  o << "    convergence_test: " << WordOf(a.newton.convergence_test, kConvergenceTests) << "\n";
   o << "  statics:\n";
   o << "    max_iterations: " << a.statics.max_iterations << "\n";
   o << "    tolerance: " << Num(a.statics.tolerance) << "\n";
