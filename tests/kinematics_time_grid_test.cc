@@ -473,7 +473,7 @@ double KinematicsBound(const Scenario& sc, double interval_s, double v_max, doub
 
 TEST(KinematicsTimeGrid, CoupledRunsAgreeWithThePerStepPath) {
   // Tolerance, from the bound, not from the result: the responses are driven by the line fluid
-  // loads (and by the hull's own wave loads, which do not change), the drag among them quadratic in
+  // loads (and by the hull members' wave loads, on the same grid since §7b), the drag among them quadratic in
   // the relative velocity, so a relative change ε V0 of the fluid velocity changes a line's fluid
   // load by at most ≈ 2ε of its scale, and a response linear in the loads by as much relative to its
   // amplitude; its std is at least half its amplitude over these runs (a sinusoid: 1/√2), so

@@ -122,6 +122,9 @@ HullBuild BuildHull(const Scenario& sc, const Ocean& ocean) {
   auto make_members = [&]() {
     auto m = std::make_unique<MorisonHull>(HullMembersInBody(h), env.water_density_kg_m3, env.gravity_m_s2, &ocean,
                                            HullMemberParts(h));
+    // The members' wave kinematics on the lines' time grid (environment.waves.kinematics_interval_s),
+    // ramped as the couplings ramp the waves (analysis.ramp_s).
+    if (env.kinematics_interval_s > 0.0) m->EnableTimeGrid(env.kinematics_interval_s, sc.analysis.ramp_s);
     b.members = m.get();
     return m;
   };

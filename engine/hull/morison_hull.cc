@@ -1,9 +1,11 @@
 #include "engine/hull/morison_hull.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <utility>
 
+#include "engine/core/ramp.h"
 #include "engine/core/rotations.h"
 #include "engine/hull/circular_segment.h"
 
@@ -11,6 +13,10 @@ namespace fps::engine {
 namespace {
 
 const StillWater kStillWater;
+
+// A height above any sea surface: a cap's grid sample is taken there, where FluidField::SampleWaves
+// gives the elevation and its rate and no kinematics (the point is dry), since only η is needed.
+constexpr double kAboveTheSea_m = 1e6;
 
 std::string Num(double v) {
   std::ostringstream os;
@@ -116,6 +122,8 @@ MorisonHull::MorisonHull(std::vector<HullMemberSpec> members, double rho_kg_m3, 
   u_fluid_.assign(n_items, Vec3::Zero());
   a_fluid_.assign(n_items, Vec3::Zero());
   contribution_.assign(n_items, Contribution{});
+  fully_wet_.assign(n_items, 0);
+  on_grid_.assign(n_items, 0);
   SetRunner(nullptr, 1);
 }
 
@@ -130,15 +138,129 @@ void MorisonHull::SetRunner(ParallelRunner* runner, int chunks) {
   wet_points_.assign(n, Vec3::Zero());
   wet_u_.assign(n, Vec3::Zero());
   wet_a_.assign(n, Vec3::Zero());
+  grid_index_.assign(n, 0);
+  grid_points_.assign(n, Vec3::Zero());
+  grid_u_.assign(n, Vec3::Zero());
+  grid_a_.assign(n, Vec3::Zero());
+  grid_state_.assign(n, WaveState{});
+  chunk_grid_items_.assign(chunks, 0);
+}
+
+void MorisonHull::EnableTimeGrid(double interval_s, double ramp_s) {
+  FPS_DEMAND(interval_s > 0.0 && std::isfinite(interval_s), "kinematics interval " << interval_s);
+  FPS_DEMAND(fluid_ != nullptr && fluid_->SupportsWaveSamples(),
+             "the hull's kinematics time grid needs a fluid field with wave samples");
+  grid_interval_s_ = interval_s;
+  grid_ramp_s_ = ramp_s;
+  grid_valid_ = false;
+  const std::size_t n_items = contribution_.size();
+  grid_s0_.assign(n_items, WaveSample{});
+  grid_s1_.assign(n_items, WaveSample{});
+  grid_wet0_.assign(n_items, 0);
+  grid_wet1_.assign(n_items, 0);
+}
+
+int MorisonHull::grid_items() const {
+  int n = 0;
+  for (int c : chunk_grid_items_) n += c;
+  return n;
+}
+
+// The interval (T_k, T_{k+1}] holding t, k = ceil(t/Δ − kGridSnap) − 1 (KinematicsTimeGrid's).
+// Entering the next interval, the old end samples start it (swapped, no allocation) and only the
+// T_{k+1} ones are taken; any other change of interval is a jump: both are taken.
+MorisonHull::GridStep MorisonHull::BeginGridStep(double t_s) {
+  const double dg = grid_interval_s_;
+  const std::int64_t k = static_cast<std::int64_t>(std::ceil(t_s / dg - KinematicsTimeGrid::kGridSnap)) - 1;
+  GridStep g;
+  g.on = true;
+  if (!grid_valid_ || k != grid_k_) {
+    if (grid_valid_ && k == grid_k_ + 1) {
+      std::swap(grid_s0_, grid_s1_);
+      std::swap(grid_wet0_, grid_wet1_);
+      g.resample = 1;
+    } else {
+      g.resample = 2;
+    }
+    grid_k_ = k;
+    grid_valid_ = true;
+    ++grid_passes_;
+  }
+  g.t_k = static_cast<double>(k) * dg;
+  g.t_k1 = static_cast<double>(k + 1) * dg;
+  const RampValue r0 = Ramp(g.t_k, grid_ramp_s_), r1 = Ramp(g.t_k1, grid_ramp_s_);
+  g.r0 = r0.r;
+  g.dr0 = r0.dr;
+  g.r1 = r1.r;
+  g.dr1 = r1.dr;
+  g.w = KinematicsTimeGrid::Weights(std::clamp((t_s - g.t_k) / dg, 0.0, 1.0), dg);
+  return g;
+}
+
+// Item k's grid point now (strip centre, end-disc centre; nodes_ of this evaluation) and its
+// velocity v + ω_g × (x − x_G); the samples at x + (T − t) v: the T_{k+1} one, and the T_k one too
+// after a jump. Strips sample at the point itself (u, a, η), closed caps above the sea (η only;
+// none when the cut is at the mean level).
+void MorisonHull::SampleItem(int k, const FluidField& field, const RigidBodyState& s, double t_s,
+                             const GridStep& g, bool mean_surface) {
+  const int n_strips = static_cast<int>(strips_.size());
+  Vec3 x;
+  bool cap = false;
+  if (k < n_strips) {
+    const Member& mb = members_[strip_member_[k]];
+    const int i = k - mb.first_strip;
+    x = 0.5 * (nodes_[mb.first_node + i] + nodes_[mb.first_node + i + 1]);
+  } else {
+    const int c = k - n_strips, j = c / 2, end = c % 2;
+    const HullMemberSpec& spec = specs_[j];
+    if (mean_surface || !(end == 0 ? spec.cap_a : spec.cap_b)) return;  // no η needed
+    x = nodes_[members_[j].first_node + (end == 0 ? 0 : spec.strips)];
+    cap = true;
+  }
+  const Vec3 v = s.velocity + omega_g_.cross(x - s.position);
+  auto sample = [&](double T, double r, double dr, WaveSample* out, unsigned char* wet) {
+    Vec3 X = x + (T - t_s) * v;
+    if (cap) X.z() = kAboveTheSea_m;
+    field.SampleWaves(std::span<const Vec3>(&X, 1), T, r, dr, std::span<WaveSample>(out, 1));
+    *wet = !cap && out->eta_known && X.z() <= out->eta_m ? 1 : 0;  // as SampleAt's own dry test
+  };
+  if (g.resample == 2) sample(g.t_k, g.r0, g.dr0, &grid_s0_[k], &grid_wet0_[k]);
+  sample(g.t_k1, g.r1, g.dr1, &grid_s1_[k], &grid_wet1_[k]);
+}
+
+// p = h00 f0 + h10 Δ d0 + h01 f1 + h11 Δ d1 (KinematicsTimeGrid::Weights), for η, u and a.
+double MorisonHull::GridEta(int k, const GridStep& g) const {
+  const WaveSample& p = grid_s0_[k];
+  const WaveSample& q = grid_s1_[k];
+  return g.w.h00 * p.eta_m + g.w.h10 * p.deta_dt + g.w.h01 * q.eta_m + g.w.h11 * q.deta_dt;
+}
+
+WaveState MorisonHull::GridWaves(int k, const GridStep& g) const {
+  const WaveSample& p = grid_s0_[k];
+  const WaveSample& q = grid_s1_[k];
+  const KinematicsTimeGrid::HermiteWeights& w = g.w;
+  WaveState st;
+  st.u = w.h00 * p.u + w.h10 * p.du_dt + w.h01 * q.u + w.h11 * q.du_dt;
+  st.a = w.h00 * p.a + w.h10 * p.da_dt + w.h01 * q.a + w.h11 * q.da_dt;
+  st.eta_known = true;  // only asked where both samples were in the water
+  st.eta_m = GridEta(k, g);
+  return st;
 }
 
 void MorisonHull::Evaluate(const FluidField& field, const RigidBodyState& s, double t_s, FieldScale scale,
-                           Hydro hydro) {
+                           Hydro hydro, bool grid) {
   // (1) Serial: the pose, each member's axis and cut direction, the strip end points.
   body_to_global_ = GlobalToBody(s.euler).transpose();
   const Mat3& At = body_to_global_;
   const bool mean_surface = parts_ == MorisonParts::kDrag || parts_ == MorisonParts::kBuoyancyAndDrag;
-  if (hydro != Hydro::kNone) omega_g_ = At * s.omega;
+  GridStep g;
+  if (grid) {
+    FPS_DEMAND(&field == fluid_ && scale.waves == Ramp(t_s, grid_ramp_s_).r,
+               "the hull's time grid ramps the waves over " << grid_ramp_s_ << " s; wave scale " << scale.waves
+                                                             << " at t = " << t_s);
+    g = BeginGridStep(t_s);
+  }
+  if (hydro != Hydro::kNone || g.on) omega_g_ = At * s.omega;
   for (std::size_t j = 0; j < members_.size(); ++j) {
     const Member& mb = members_[j];
     const int n = specs_[j].strips;
@@ -162,13 +284,14 @@ void MorisonHull::Evaluate(const FluidField& field, const RigidBodyState& s, dou
   }
   // (2) Per item, in chunks: cut, kinematics, contribution (each writes its own items' slots only).
   if (runner_ != nullptr && chunks_ > 1) {
-    runner_->ForEach(chunks_, [&](int c) { EvaluateChunk(c, field, s, t_s, scale, hydro, mean_surface); });
+    runner_->ForEach(chunks_, [&](int c) { EvaluateChunk(c, field, s, t_s, scale, hydro, mean_surface, g); });
   } else {
-    for (int c = 0; c < chunks_; ++c) EvaluateChunk(c, field, s, t_s, scale, hydro, mean_surface);
+    for (int c = 0; c < chunks_; ++c) EvaluateChunk(c, field, s, t_s, scale, hydro, mean_surface, g);
   }
 }
 
-void MorisonHull::CutItem(int k, const FluidField& field, double t_s, FieldScale scale, bool mean_surface) {
+void MorisonHull::CutItem(int k, const FluidField& field, double t_s, FieldScale scale, bool mean_surface,
+                          const GridStep& g) {
   const int n_strips = static_cast<int>(strips_.size());
   if (k < n_strips) {
     const int j = strip_member_[k];
@@ -179,9 +302,16 @@ void MorisonHull::CutItem(int k, const FluidField& field, double t_s, FieldScale
     const Vec3& p1 = nodes_[mb.first_node + i + 1];
     const Vec3 c = 0.5 * (p0 + p1);
     // Locally flat water plane at the elevation above the strip centre (at the mean level when
-    // potential flow supplies the incident-wave loads; see MorisonParts).
-    const double eta = mean_surface ? 0.0 : field.Elevation(c.x(), c.y(), t_s, scale);
-    const StripCut cut = CutCylinderStrip(mb.radius, mb.dl, sigma_[j], p0.z() - eta, p1.z() - eta);
+    // potential flow supplies the incident-wave loads; see MorisonParts). On the time grid: the
+    // interpolated elevation (when both samples have one).
+    const double eta = mean_surface              ? 0.0
+                       : g.on && GridEtaKnown(k) ? GridEta(k, g)
+                                                 : field.Elevation(c.x(), c.y(), t_s, scale);
+    const double h0 = p0.z() - eta, h1 = p1.z() - eta;
+    const StripCut cut = CutCylinderStrip(mb.radius, mb.dl, sigma_[j], h0, h1);
+    // Wholly under the plane (CutCylinderStrip's all-wet branch: every section has u <= −1, or a
+    // vertical axis below it): the wet centroid is the centre c itself (zero moments).
+    if (g.on) fully_wet_[k] = std::max(h0, h1) < -(mb.radius * sigma_[j]) ? 1 : 0;
     Wet& w = strips_[k];
     w.volume = cut.volume_m3;
     w.wet_length = cut.volume_m3 / mb.area;
@@ -202,7 +332,9 @@ void MorisonHull::CutItem(int k, const FluidField& field, double t_s, FieldScale
   w.point = p;
   w.volume = 0.0;
   if (closed) {
-    const double eta = mean_surface ? 0.0 : field.Elevation(p.x(), p.y(), t_s, scale);
+    const double eta = mean_surface              ? 0.0
+                       : g.on && GridEtaKnown(k) ? GridEta(k, g)
+                                                 : field.Elevation(p.x(), p.y(), t_s, scale);
     const DiscSegment seg = CutTiltedDisc(mb.radius, sigma_[j], p.z() - eta);
     w.volume = seg.area_m2 / mb.area;  // wet fraction φ
     w.point += seg.centroid_m() * down_[j];
@@ -210,33 +342,68 @@ void MorisonHull::CutItem(int k, const FluidField& field, double t_s, FieldScale
 }
 
 void MorisonHull::EvaluateChunk(int c, const FluidField& field, const RigidBodyState& s, double t_s,
-                                FieldScale scale, Hydro hydro, bool mean_surface) {
+                                FieldScale scale, Hydro hydro, bool mean_surface, const GridStep& g) {
   const int n_strips = static_cast<int>(strips_.size());
   const int n_items = static_cast<int>(contribution_.size());
-  for (int k = c; k < n_items; k += chunks_) CutItem(k, field, t_s, scale, mean_surface);
+  for (int k = c; k < n_items; k += chunks_) {
+    if (g.resample != 0) SampleItem(k, field, s, t_s, g, mean_surface);
+    CutItem(k, field, t_s, scale, mean_surface, g);
+  }
   if (hydro == Hydro::kNone) return;
   // The fluid is needed only where the contributions read it: wet strips and wet closed caps (a dry
   // strip or an open end carries no load). Each point's kinematics do not depend on the others, so
   // evaluating the chunk's wet ones alone gives them the bits of any other batch.
   const std::size_t base = static_cast<std::size_t>(c) * static_cast<std::size_t>(chunk_capacity_);
-  std::size_t n_wet = 0;
+  std::size_t n_wet = 0, n_grid = 0;
   for (int k = c; k < n_items; k += chunks_) {
     const Wet& w = k < n_strips ? strips_[k] : caps_[k - n_strips];
-    if (w.volume > 0.0) {
+    if (!g.on) {
+      if (w.volume > 0.0) {
+        wet_index_[base + n_wet] = static_cast<std::size_t>(k);
+        wet_points_[base + n_wet] = w.point;
+        ++n_wet;
+      }
+      continue;
+    }
+    // On the grid: fully wet strips whose two samples were in the water take the interpolated
+    // waves at their centre (= w.point); every other wet item the per-call path.
+    on_grid_[k] = 0;
+    if (!(w.volume > 0.0)) continue;
+    if (k < n_strips && fully_wet_[k] && grid_wet0_[k] && grid_wet1_[k]) {
+      on_grid_[k] = 1;
+      grid_index_[base + n_grid] = static_cast<std::size_t>(k);
+      grid_points_[base + n_grid] = w.point;
+      grid_state_[base + n_grid] = GridWaves(k, g);
+      ++n_grid;
+    } else {
       wet_index_[base + n_wet] = static_cast<std::size_t>(k);
       wet_points_[base + n_wet] = w.point;
       ++n_wet;
     }
   }
-  if (n_wet == 0) return;
-  field.Kinematics(std::span<const Vec3>(wet_points_.data() + base, n_wet), t_s, scale,
-                   std::span<Vec3>(wet_u_.data() + base, n_wet), std::span<Vec3>(wet_a_.data() + base, n_wet));
+  if (g.on) chunk_grid_items_[c] = static_cast<int>(n_grid);
   const bool inertia = hydro == Hydro::kFull;
-  for (std::size_t i = 0; i < n_wet; ++i) {
-    const std::size_t k = wet_index_[base + i];
-    u_fluid_[k] = wet_u_[base + i];
-    a_fluid_[k] = wet_a_[base + i];
-    ContributeItem(static_cast<int>(k), s, inertia);
+  if (n_wet > 0) {
+    field.Kinematics(std::span<const Vec3>(wet_points_.data() + base, n_wet), t_s, scale,
+                     std::span<Vec3>(wet_u_.data() + base, n_wet), std::span<Vec3>(wet_a_.data() + base, n_wet));
+    for (std::size_t i = 0; i < n_wet; ++i) {
+      const std::size_t k = wet_index_[base + i];
+      u_fluid_[k] = wet_u_[base + i];
+      a_fluid_[k] = wet_a_[base + i];
+      ContributeItem(static_cast<int>(k), s, inertia);
+    }
+  }
+  if (n_grid > 0) {
+    field.CompleteKinematics(std::span<const Vec3>(grid_points_.data() + base, n_grid),
+                             std::span<const WaveState>(grid_state_.data() + base, n_grid), scale,
+                             std::span<Vec3>(grid_u_.data() + base, n_grid),
+                             std::span<Vec3>(grid_a_.data() + base, n_grid));
+    for (std::size_t i = 0; i < n_grid; ++i) {
+      const std::size_t k = grid_index_[base + i];
+      u_fluid_[k] = grid_u_[base + i];
+      a_fluid_[k] = grid_a_[base + i];
+      ContributeItem(static_cast<int>(k), s, inertia);
+    }
   }
 }
 
@@ -353,7 +520,9 @@ void MorisonHull::AddParts(const RigidBodyState& s, const LoadContext& ctx, Mori
   const bool buoyancy = parts == MorisonParts::kAll || parts == MorisonParts::kBuoyancy ||
                         parts == MorisonParts::kBuoyancyAndDrag;
   const bool inertia = parts == MorisonParts::kAll || parts == MorisonParts::kHydrodynamic;
-  Evaluate(field, s, ctx.t_s, ctx.scale, !hydro ? Hydro::kNone : inertia ? Hydro::kFull : Hydro::kDragOnly);
+  // The time grid for the time-marching callers only (never the statics; header comment).
+  const bool grid = grid_interval_s_ > 0.0 && !ctx.statics;
+  Evaluate(field, s, ctx.t_s, ctx.scale, !hydro ? Hydro::kNone : inertia ? Hydro::kFull : Hydro::kDragOnly, grid);
   if (buoyancy) AccumulateBuoyancy(s, out, nullptr);
   if (hydro) AccumulateHydrodynamic(out);
 }

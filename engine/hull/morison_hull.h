@@ -50,6 +50,54 @@
 // (member by member, strips then caps). Each slot holds exactly the term the running sum used to
 // add, so the sum is the same IEEE operations in the same order for every runner, thread count
 // and chunk count. With no runner (or one chunk) step (2) is a loop on the calling thread.
+//
+// Wave kinematics on a time grid (issue 7, EnableTimeGrid; environment.waves.kinematics_interval_s
+// = Δ > 0; off by default, and then every evaluation is the per-call path above, bit for bit). As
+// for the lines (kinematics_time_grid.h, whose IntervalOf convention, kGridSnap and Hermite weights
+// are used here), the waves are summed only at grid times T_k = k Δ, at one grid point per item
+// with a FIXED identity moving with the body: the strip centre c_i (strips), the end-disc centre
+// (closed caps). A sample (FluidField::SampleWaves) holds the wave u, a, η and their exact time
+// derivatives, ramped by r(T) = Ramp(T, ramp_s) with its rate; between T_k and T_{k+1} they are
+// cubic Hermite in time (C¹). What an evaluation on the grid takes from it:
+//   (a) the water-plane elevation η above each strip centre and cap centre: the interpolated η
+//       (the mean level when potential flow supplies the wave loads, as without the grid);
+//   (b) for a strip FULLY under that plane (max(h0, h1) < −R σ: its wet centroid is c_i exactly),
+//       the wave u, a at c_i: interpolated, then the current and the wet test at c_i now
+//       (FluidField::CompleteKinematics, with the caller's FieldScale);
+//   (c) partly wet strips, caps, and items whose samples are not both in the water (a dry sample
+//       has no u, a) or below the wave zone (no η): the per-call path at their wet centroid (and
+//       FluidField::Elevation for the cut when the sample has no η).
+// Where in space: the samples for T_{k+1} are taken at the first grid evaluation with t in
+// (T_k, T_{k+1}], from that evaluation's state (position x_i of the item's point and its velocity
+// v_i = v + ω_g × (x_i − x_G)), at the position predicted for T_{k+1}: X_i = x_i + (T_{k+1} − t) v_i
+// (= x_i + Δ v_i when t = T_k); the T_k sample is the previous interval's end sample (after a jump
+// in time, e.g. the first step or a step cut going back, it is taken afresh at x_i + (T_k − t) v_i).
+// Caps sample η only (their u, a are per call): at (X_x, X_y) above any sea, where SampleWaves gives
+// η and η̇ and no kinematics.
+// Error (per component of amplitude A, frequency ω, wavenumber k; as in kinematics_time_grid.h):
+//   |δu| <= Σ A_u (ω_e Δ)⁴/384 + |∇u| (|v|_max Δ/4 + a_max Δ²/2),  ω_e = ω + √2 k |v|_max,
+// A_u = a ω cosh k(z+h)/sinh kh at the strip's depth (|∇u| <= √2 k A_u), one more ω for a; for η,
+// A = a and |∇η| <= Σ a k. The first term is the Hermite error along the item's path (encounter
+// frequency: the path's phase and depth factor both change; plus small curvature terms), the
+// second the slopes being fixed-point derivatives (missing v·∇u; |h10| + |h11| <= 1/4) and the
+// predicted positions' error. Which caller gets what:
+//   - Add / AddParts with !ctx.statics (RK4 stages t, t + dt/2 twice, t + dt; each StC Newton
+//     evaluation at t_{n+1}, its hull-Jacobian central differences, and the StC hull-load memo):
+//     the grid. Off-trajectory poses (stage states, Newton iterates, ±δ) are evaluated with the
+//     samples of the interval's first evaluation: the kinematics belong to the item's predicted
+//     path, not to the trial pose, which is off the path by the pose difference δx; the load then
+//     differs from the per-call one by at most |∇u| δx more (the per-call path's own dependence on
+//     the pose), the bound above holding on the path. The Jacobian so misses the waves' ∂u/∂x
+//     (a Newton tangent only; the residual, hence the converged state, is the grid's), and the memo
+//     stays valid: within an interval the loads are a function of (t, state) alone.
+//   - ctx.statics, Hydrostatics, HydrostaticStiffness, StillWater*: never the grid (not time-
+//     marching, and the samples are not touched).
+// The wave part is ramped by Ramp(t, ramp_s) of EnableTimeGrid, which must be the ramp the caller's
+// ctx.scale.waves comes from (FPS_DEMAND; the couplings' ContextAt). Each item's samples depend only
+// on its own point and the evaluation's state, so the bits are the same for any runner, thread and
+// chunk count; no allocation per evaluation (sized by EnableTimeGrid/SetRunner; the field's per-
+// thread buffer grows once per thread).
+#include <cstdint>
 #include <span>
 #include <string>
 #include <vector>
@@ -58,6 +106,7 @@
 #include "engine/core/parallel_runner.h"
 #include "engine/core/types.h"
 #include "engine/environment/fluid_field.h"
+#include "engine/environment/kinematics_time_grid.h"
 #include "engine/hull/hull_types.h"
 
 namespace fps::engine {
@@ -146,6 +195,19 @@ class MorisonHull final : public HullLoadModel {
   void SetRunner(ParallelRunner* runner, int chunks);
   int chunks() const { return chunks_; }
 
+  // Puts the items' wave kinematics on a time grid of interval_s (> 0; see the header comment),
+  // ramped by Ramp(t, ramp_s). Needs a fluid with wave samples. Sizes the per-item samples.
+  void EnableTimeGrid(double interval_s, double ramp_s);
+  double grid_interval_s() const { return grid_interval_s_; }
+  // For tests. Per item (strips, then caps): the fluid velocity and acceleration of the last
+  // evaluation with kinematics (valid where that item was wet), whether they came from the grid,
+  // how many items did; sampling passes (one per grid interval entered, two samples after a jump).
+  std::span<const Vec3> item_fluid_velocity() const { return u_fluid_; }
+  std::span<const Vec3> item_fluid_acceleration() const { return a_fluid_; }
+  bool item_on_grid(int item) const { return on_grid_[item] != 0; }
+  int grid_items() const;
+  std::int64_t grid_sample_passes() const { return grid_passes_; }
+
   std::span<const HullMemberSpec> members() const { return specs_; }
   int strip_count() const { return static_cast<int>(strips_.size()); }
   double rho_kg_m3() const { return rho_; }
@@ -180,14 +242,33 @@ class MorisonHull final : public HullLoadModel {
     bool has_added = false;
   };
   enum class Hydro { kNone, kDragOnly, kFull };
+  // What one evaluation takes from the time grid (on = false: the per-call path).
+  struct GridStep {
+    bool on = false;
+    int resample = 0;  // 0: the samples hold; 1: take the T_{k+1} ones; 2: both (a jump)
+    double t_k = 0.0, t_k1 = 0.0;
+    double r0 = 0.0, dr0 = 0.0, r1 = 0.0, dr1 = 0.0;  // wave ramp and its rate at T_k, T_{k+1}
+    KinematicsTimeGrid::HermiteWeights w{};
+  };
 
   // Positions, submerged geometry and (hydro != kNone) the fluid kinematics and each wet item's
   // hydrodynamic contribution (kDragOnly: the drag terms only, for kDrag).
-  void Evaluate(const FluidField& field, const RigidBodyState& s, double t_s, FieldScale scale, Hydro hydro);
+  // grid: take what the time grid gives (only with EnableTimeGrid; the fluid is fluid_).
+  void Evaluate(const FluidField& field, const RigidBodyState& s, double t_s, FieldScale scale, Hydro hydro,
+                bool grid = false);
   // Step (2) for chunk c of chunks_ (items c, c + chunks_, ...).
   void EvaluateChunk(int c, const FluidField& field, const RigidBodyState& s, double t_s, FieldScale scale,
-                     Hydro hydro, bool mean_surface);
-  void CutItem(int k, const FluidField& field, double t_s, FieldScale scale, bool mean_surface);
+                     Hydro hydro, bool mean_surface, const GridStep& g);
+  void CutItem(int k, const FluidField& field, double t_s, FieldScale scale, bool mean_surface,
+               const GridStep& g);
+  // The grid's interval at t (serial, before the chunks): swaps or marks the samples to take.
+  GridStep BeginGridStep(double t_s);
+  // Item k's samples for g at the state s (its point moving with the body).
+  void SampleItem(int k, const FluidField& field, const RigidBodyState& s, double t_s, const GridStep& g,
+                  bool mean_surface);
+  bool GridEtaKnown(int k) const { return grid_s0_[k].eta_known && grid_s1_[k].eta_known; }
+  double GridEta(int k, const GridStep& g) const;
+  WaveState GridWaves(int k, const GridStep& g) const;
   void ContributeItem(int k, const RigidBodyState& s, bool inertia);
   void AccumulateBuoyancy(const RigidBodyState& s, HullLoads& out, HullHydrostatics* diag) const;
   // The contributions of the last Evaluate (hydro != kNone), summed in member order.
@@ -227,6 +308,22 @@ class MorisonHull final : public HullLoadModel {
   ParallelRunner* runner_ = nullptr;
   int chunks_ = 1;
   int chunk_capacity_ = 0;  // items per chunk at most: chunk c's wet arrays are [c cap, (c + 1) cap)
+  // Time grid (EnableTimeGrid): per item, the samples at T_k, T_{k+1} and whether each was taken in
+  // the water (its u, a valid); per item, the last evaluation's strip-fully-wet flag and source.
+  double grid_interval_s_ = 0.0;  // 0: off
+  double grid_ramp_s_ = 0.0;
+  std::int64_t grid_k_ = 0;
+  bool grid_valid_ = false;
+  std::int64_t grid_passes_ = 0;
+  std::vector<WaveSample> grid_s0_, grid_s1_;
+  std::vector<unsigned char> grid_wet0_, grid_wet1_;
+  std::vector<unsigned char> fully_wet_;  // strips: wholly under the plane (wet centroid = centre)
+  std::vector<unsigned char> on_grid_;    // u, a from the grid at the last evaluation
+  // Per chunk, its grid items compacted like the wet ones, and how many there were.
+  std::vector<std::size_t> grid_index_;
+  std::vector<Vec3> grid_points_, grid_u_, grid_a_;
+  std::vector<WaveState> grid_state_;
+  std::vector<int> chunk_grid_items_;
 };
 
 }  // namespace fps::engine
