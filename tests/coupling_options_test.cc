@@ -593,7 +593,10 @@ TEST(NewtonConvergenceTest, ContractionEstimateFindsTheTightRootInFewerIteration
       EXPECT_LE(worst[k], kSameRoot_m) << static_cast<int>(kind) << " test " << k;
       EXPECT_LE(worst_rad[k], kSameRoot_rad) << static_cast<int>(kind) << " test " << k;
     }
-    EXPECT_LT(iterations[1], iterations[0]) << static_cast<int>(kind);
+    // Never later than the increment test (by construction); in weak coupling, where the line steps'
+    // increment test binds, clearly fewer (StC's Newton is held by its residual test instead).
+    EXPECT_LE(iterations[1], iterations[0]) << static_cast<int>(kind);
+    if (kind == CouplingKind::kWkc) EXPECT_LT(iterations[1], 0.8 * iterations[0]);
   }
 }
 

@@ -290,7 +290,8 @@ TEST(StrongCouplingNorms, SegmentedNormsAgreeWithEigen) {
   // The norms summed line by line (every part can reduce them) against Eigen's over the whole
   // vector: the 2-norm differs only by summation order, |Δ| <= n ε ‖r‖₂ (Higham, Accuracy and
   // Stability of Numerical Algorithms, §4.2: |error of a sum of n terms| <= (n−1) ε Σ|terms|);
-  // the max-norm, its DOF and the increment's max-norm are exact.
+  // the max-norm, its DOF and the increment's max-norm are exact. The hull's rotation rows (the last
+  // three DOFs) enter as moment / r_k and rotation × r_k (StrongCoupling::Norms), r_k = sqrt(I_kk / m).
   engine::Scenario sc = Scenario(4);
   engine::SerialRunner serial;
   FloatingSystem sys(sc, &serial);
@@ -304,15 +305,25 @@ TEST(StrongCouplingNorms, SegmentedNormsAgreeWithEigen) {
     Eigen::VectorXd r(n), dx(n);
     for (int k = 0; k < n; ++k) r(k) = g(rng) * std::exp(3.0 * g(rng)), dx(k) = g(rng);
     const engine::NewtonNorms a = stc->Norms(r, &dx);
-    const double l2 = r.norm();
+    Eigen::VectorXd rs = r, dxs = dx;  // the reference with the hull's rows so scaled
+    for (int k = 0; k < 3; ++k) {
+      rs(n - 3 + k) /= stc->hull_gyration_radius_m(k);
+      dxs(n - 3 + k) *= stc->hull_gyration_radius_m(k);
+    }
+    const double l2 = rs.norm();
     const double kSumBound = n * std::numeric_limits<double>::epsilon() * l2;  // see above
     EXPECT_LE(std::abs(a.residual_l2 - l2), kSumBound) << trial;
     Eigen::Index worst = 0;
-    EXPECT_EQ(a.residual_max, r.cwiseAbs().maxCoeff(&worst)) << trial;
+    EXPECT_EQ(a.residual_max, rs.cwiseAbs().maxCoeff(&worst)) << trial;
     EXPECT_EQ(a.worst_dof, worst) << trial;
-    EXPECT_EQ(a.increment_max, dx.cwiseAbs().maxCoeff()) << trial;
+    EXPECT_EQ(a.increment_max, dxs.cwiseAbs().maxCoeff()) << trial;
     EXPECT_EQ(stc->Norms(r, nullptr).increment_max, 0.0);
   }
+  const engine::RigidBodyProperties& hp = sys.hull_model().properties();
+  for (int k = 0; k < 3; ++k)
+    EXPECT_DOUBLE_EQ(stc->hull_gyration_radius_m(k),
+                     std::max(engine::StrongCoupling::kMinGyrationRadius_m,
+                              std::sqrt(hp.inertia_body_kg_m2(k, k) / hp.mass_kg)));
   // A NaN anywhere is the max-norm (the driver then stops with a non-finite residual), found at its DOF.
   Eigen::VectorXd r = Eigen::VectorXd::Ones(n);
   r(n / 2) = std::nan("");

@@ -208,6 +208,8 @@ class StrongCoupling final : public NewmarkSystem {
 
   // Floor of r_k (a point-mass hull would otherwise give 0).
   static constexpr double kMinGyrationRadius_m = 1.0;
+  // r_k of Norms for axis k = 0, 1, 2.
+  double hull_gyration_radius_m(int k) const { return hull_gyration_m_[k]; }
 
  private:
   // Hull residual parts at the generalized state h (line reactions frozen in top_in_/top_g_).

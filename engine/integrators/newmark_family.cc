@@ -219,11 +219,12 @@ StepResult NewmarkIntegrator::Step(double dt) {
       break;
     }
     // The displacement part of the convergence test (NewtonSettings::convergence_test).
+    // Where the estimate is not trusted the increment test decides, so the estimate never stops
+    // later than the increment test: at the round-off floor θ ~ 1 and only the increment is small.
     double error_estimate = inc;
-    if (newton_.convergence_test == NewtonSettings::ConvergenceTest::kContractionEstimate)
-      error_estimate = !backtracked && theta <= NewtonSettings::kMaxTrustedContraction
-                           ? theta / (1.0 - theta) * inc
-                           : kInf;
+    if (newton_.convergence_test == NewtonSettings::ConvergenceTest::kContractionEstimate &&
+        !backtracked && theta <= NewtonSettings::kMaxTrustedContraction)
+      error_estimate = theta / (1.0 - theta) * inc;
     if (it > 0 && error_estimate <= newton_.displacement_tolerance &&
         res.residual_norm <= newton_.residual_tolerance) {
       res.status = StepResult::Status::kConverged;

@@ -94,7 +94,8 @@ struct NewtonSettings {
   //   kContractionEstimate: the same residual test, and the estimated error of d_k,
   //                         θ/(1 - θ) |δ_{k-1}|_max <= displacement_tolerance with θ = |r_k|_2 / |r_{k-1}|_2,
   //                         trusted for θ <= kMaxTrustedContraction and an iteration without
-  //                         backtracking. For an iteration contracting by θ the remaining error is at most
+  //                         backtracking (otherwise the increment test decides, so this test never
+  //                         stops later than kIncrement: at the round-off floor θ ~ 1). For an iteration contracting by θ the remaining error is at most
   //                         θ/(1 - θ) times the last increment (the a-posteriori bound of a contraction
   //                         mapping), so the state is accepted one iteration earlier than kIncrement
   //                         accepts it, with the same bound on its error.

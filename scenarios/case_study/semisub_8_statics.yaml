@@ -20,6 +20,11 @@ environment:
   # coupling's Newton iteration then stalled on the light umbilicals' grounded nodes (63 lines, t = 0.08 s).
   waves:
     stretching: wheeler
+    # Wave kinematics of the line nodes and hull strips summed every 0.1 s and interpolated (cubic Hermite
+    # with exact time derivatives) in between: 1.9x faster WkC on 63 lines; against summing every step,
+    # over a full 1200 s 63-line run, surge RMS difference 4.6e-5 of its std, tensions <= 0.24 % of
+    # theirs (docs/performance.md §7, §7b). 0 restores the per-step sums.
+    kinematics_interval_s: 0.1
     # JONSWAP Hs 7.16 m, Tp 14.78 s along +x (paper §5). gamma = 2.0: the paper does not state it; 2.0 is
     # the usual Campos Basin value for this 100-year sea (our choice, stated). The paper's equal period
     # intervals, 200 components over the automatic range, fixed seed.
@@ -185,4 +190,7 @@ analysis:
   # 0.625 ms), and the run goes on at 0.01 s; the cuts are counted in summary.json and Table 4. They
   # happen where a slack stretch of a riser is pulled taut again (docs/case-study.md). The same setting
   # for every coupling keeps the runs comparable.
-  newton: {max_step_cuts: 4}
+  # Newton stops when the estimated error of the iterate (contraction x last increment) is below 1e-6 m,
+  # one iteration earlier than the increment test in most steps, with the same error bound
+  # (docs/performance.md §10).
+  newton: {max_step_cuts: 4, convergence_test: contraction_estimate}
