@@ -21,9 +21,10 @@ environment:
   waves:
     stretching: wheeler
     # Wave kinematics of the line nodes and hull strips summed every 0.1 s and interpolated (cubic Hermite
-    # with exact time derivatives) in between: 1.9x faster WkC on 63 lines; against summing every step,
-    # over a full 1200 s 63-line run, surge RMS difference 4.6e-5 of its std, tensions <= 0.24 % of
-    # theirs (docs/performance.md §7, §7b). 0 restores the per-step sums.
+    # with exact time derivatives) in between. With it and Newton's contraction-estimate test (analysis
+    # below) a full 1200 s 63-line WkC run took 269.8 s CPU against 684.2 s summing every step with the
+    # increment test; the two differ by 5.9e-5 of the surge's std and <= 0.24 % of a tension's over
+    # 700-1200 s (docs/performance.md §7, §7b, §10). 0 restores the per-step sums.
     kinematics_interval_s: 0.1
     # JONSWAP Hs 7.16 m, Tp 14.78 s along +x (paper §5). gamma = 2.0: the paper does not state it; 2.0 is
     # the usual Campos Basin value for this 100-year sea (our choice, stated). The paper's equal period
