@@ -417,7 +417,10 @@ TEST(HullKinematicsGrid, SameBitsForAnyRunnerThreadsAndChunksAndNoAllocation) {
     std::vector<std::vector<HullLoads>> runs = {March(parts, &serial, 1, true), March(parts, &serial, 3, true)};
     for (const int threads : {1, 2}) {
       tasks::GraphRunner graph(16, threads);
-      for (const int chunks : {2, 7}) runs.push_back(March(parts, &graph, chunks, true));
+      // Allocations are counted on one thread only: each thread's cos/sin buffer grows on that
+      // thread's first sample, and with two threads the scheduler decides which thread first runs a
+      // chunk, possibly only after the warm-up (seen once in CI: one allocation, 2 threads, 2 chunks).
+      for (const int chunks : {2, 7}) runs.push_back(March(parts, &graph, chunks, threads == 1));
     }
     for (std::size_t r = 0; r < runs.size(); ++r) {
       ASSERT_EQ(runs[r].size(), ref.size());
