@@ -33,21 +33,16 @@
 #include "tasks/graph/graph_runner.h"
 #include "tests/support/allocation_counter.h"
 #include "tests/support/moored_hull_case.h"
+#include "tests/support/compare.h"
 
 namespace fps::engine {
 namespace {
 
-bool SameBits(double a, double b) { return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b); }
-template <class M>
-int DifferingDoubles(const M& a, const M& b) {
-  int n = 0;
-  for (int k = 0; k < a.size(); ++k) n += SameBits(a(k), b(k)) ? 0 : 1;
-  return n;
-}
-int DifferingDoubles(const HullLoads& a, const HullLoads& b) {
-  return DifferingDoubles(a.force, b.force) + DifferingDoubles(a.moment, b.moment) +
-         DifferingDoubles(a.added_mass, b.added_mass);
-}
+using test::DifferingDoubles;
+using test::RelRms;
+using test::SameBits;
+using test::Std;
+
 
 // ---- the test hull and sea --------------------------------------------------------------------
 // One regular wave H 4 m, T 8 s along +x in 100 m (kh = 6.3: deep water, λ = 100 m). Members in
@@ -500,19 +495,6 @@ Motion RunCoupled(const Scenario& sc, double hull_only_interval_s) {
   return m;
 }
 
-double Std(const std::vector<double>& x) {
-  double mean = 0;
-  for (double v : x) mean += v;
-  mean /= static_cast<double>(x.size());
-  double s = 0;
-  for (double v : x) s += (v - mean) * (v - mean);
-  return std::sqrt(s / static_cast<double>(x.size()));
-}
-double RelRms(const std::vector<double>& a, const std::vector<double>& b) {
-  double s = 0;
-  for (std::size_t k = 0; k < a.size(); ++k) s += (a[k] - b[k]) * (a[k] - b[k]);
-  return std::sqrt(s / static_cast<double>(a.size())) / Std(a);
-}
 
 TEST(HullKinematicsGrid, CoupledHullMotionAgreesWithThePerStepRun) {
   constexpr double kLoadFactor = 2.0, kStdFactor = 2.0;

@@ -18,21 +18,14 @@
 #include "engine/io/scenario_loader.h"
 #include "tasks/graph/graph_runner.h"
 #include "tests/support/allocation_counter.h"
+#include "tests/support/compare.h"
 
 namespace fps::engine {
 namespace {
 
-bool SameBits(double a, double b) { return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b); }
-template <class M>
-int DifferingDoubles(const M& a, const M& b) {
-  int n = 0;
-  for (int k = 0; k < a.size(); ++k) n += SameBits(a(k), b(k)) ? 0 : 1;
-  return n;
-}
-int DifferingDoubles(const HullLoads& a, const HullLoads& b) {
-  return DifferingDoubles(a.force, b.force) + DifferingDoubles(a.moment, b.moment) +
-         DifferingDoubles(a.added_mass, b.added_mass);
-}
+using test::DifferingDoubles;
+using test::SameBits;
+
 
 Scenario CaseStudy8() {
   Scenario sc = LoadScenarioFile(std::string(FPS_SOURCE_DIR) + "/scenarios/case_study/semisub_8.yaml");

@@ -25,11 +25,15 @@
 #include "engine/io/scenario_loader.h"
 #include "tasks/graph/graph_runner.h"
 #include "tests/support/allocation_counter.h"
+#include "tests/support/compare.h"
 #include "tests/support/line_cases.h"
 #include "tests/support/moored_hull_case.h"
 
 namespace fps::engine {
 namespace {
+
+using test::RelRms;
+using test::Std;
 
 // ---------------------------------------------------------------------------------------------------
 // (a) One component at a fixed point.
@@ -430,19 +434,6 @@ RunSeries Simulate(const Scenario& sc, double duration_s, ParallelRunner* runner
   return r;
 }
 
-double Std(const std::vector<double>& x) {
-  double m = 0;
-  for (double v : x) m += v;
-  m /= static_cast<double>(x.size());
-  double s = 0;
-  for (double v : x) s += (v - m) * (v - m);
-  return std::sqrt(s / static_cast<double>(x.size()));
-}
-double RelRms(const std::vector<double>& a, const std::vector<double>& b) {
-  double s = 0;
-  for (std::size_t k = 0; k < a.size(); ++k) s += (a[k] - b[k]) * (a[k] - b[k]);
-  return std::sqrt(s / static_cast<double>(a.size())) / Std(a);
-}
 
 // The bound of kinematics_time_grid.h on the wave velocity's change, relative to the sea's surface
 // velocity scale V0 = Σ a ω coth kh: Hermite (ω_max Δ)⁴/384, plus the motion terms with the
