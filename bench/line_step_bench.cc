@@ -166,10 +166,8 @@ void BM_TrussElement(benchmark::State& state) {
           b.v2[c][l] = k[e].v2(c);
           b.a1[c][l] = k[e].a1(c);
           b.a2[c][l] = k[e].a2(c);
-          b.uf1[c][l] = k[e].uf1(c);
-          b.uf2[c][l] = k[e].uf2(c);
-          b.af1[c][l] = k[e].af1(c);
-          b.af2[c][l] = k[e].af2(c);
+          b.ufm[c][l] = 0.5 * (k[e].uf1(c) + k[e].uf2(c));
+          b.afm[c][l] = 0.5 * (k[e].af1(c) + k[e].af2(c));
         }
       }
       EvaluateTrussBlock(&b, &w);

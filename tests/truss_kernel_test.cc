@@ -119,10 +119,8 @@ int CompareBlock(const std::vector<ElementCase>& cases, const TangentWeights& w)
         b.v2[d][l] = c.k.v2(d);
         b.a1[d][l] = c.k.a1(d);
         b.a2[d][l] = c.k.a2(d);
-        b.uf1[d][l] = c.k.uf1(d);
-        b.uf2[d][l] = c.k.uf2(d);
-        b.af1[d][l] = c.k.af1(d);
-        b.af2[d][l] = c.k.af2(d);
+        b.ufm[d][l] = 0.5 * (c.k.uf1(d) + c.k.uf2(d));
+        b.afm[d][l] = 0.5 * (c.k.af1(d) + c.k.af2(d));
       }
     }
     EvaluateTrussBlock(&b, with_tangent ? &w : nullptr);
@@ -306,8 +304,11 @@ class FixedTop final : public TopMotionSource {
 // A 21-element line (two full blocks and a partial one): chain, polyester, chain, nodes scattered
 // around a straight chord (some elements compressed: slack cables), random velocities and
 // accelerations; the assembled residual, inertia and tangent against the element-by-element loop
-// LineSolver::Evaluate had before (EvaluateTruss per element, blocks added in element order).
-TEST(TrussKernel, LineAssemblyGivesTheElementByElementBits) {
+// LineSolver::Evaluate had before (EvaluateTruss per element, blocks added in element order into
+// zeroed arrays). Evaluate writes every node and block without zeroing them first, so each solver
+// is first evaluated at another state: a value left over from it would show. Both the weak-coupling
+// layout (free nodes only) and the strong-coupling one (the top node as the last block row).
+void CheckLineAssembly(bool top_coupled) {
   IsaGuard guard;
   LineModel model;
   model.name = "kernel";
@@ -328,6 +329,7 @@ TEST(TrussKernel, LineAssemblyGivesTheElementByElementBits) {
   TestFluid fluid;
   FixedTop top(x.back());
   LineSolver solver(model, &fluid, &top, LoadSchedule{});
+  if (top_coupled) solver.EnableTopCoupling(LineSolver::TangentMode::kLu);
   solver.SetPositions(x);
   const double t = 3.0;
   solver.UpdateFluid(t);
@@ -337,6 +339,8 @@ TEST(TrussKernel, LineAssemblyGivesTheElementByElementBits) {
     v(i) = Random(rng, 1.0)(0);
     a(i) = Random(rng, 0.5)(1);
   }
+  const Vec3 top_v = Random(rng, 1.0), top_a = Random(rng, 0.5);
+  if (top_coupled) solver.SetTopKinematics(x.back(), top_v, top_a);
   const TangentWeights w{2.5e4, 1.0, 0.9, 120.0};
 
   // The reference: the old loop, element by element with copies, blocks added in the same order.
@@ -345,9 +349,13 @@ TEST(TrussKernel, LineAssemblyGivesTheElementByElementBits) {
     vs[i + 1] = v.segment<3>(3 * i);
     as[i + 1] = a.segment<3>(3 * i);
   }
+  if (top_coupled) {
+    vs[ne] = top_v;
+    as[ne] = top_a;
+  }
   fluid.Kinematics(x, t, FieldScale{}, uf, af);
   std::vector<Vec3> g(ne + 1, Vec3::Zero()), in(ne + 1, Vec3::Zero());
-  const int nb = ne - 1;
+  const int nb = top_coupled ? ne : ne - 1;
   std::vector<Mat3> diag(nb, Mat3::Zero()), upper(nb - 1, Mat3::Zero()), lower(nb - 1, Mat3::Zero());
   int slack = 0;
   std::vector<double> tension(ne);
@@ -372,21 +380,30 @@ TEST(TrussKernel, LineAssemblyGivesTheElementByElementBits) {
   }
   for (VectorIsa isa : Isas()) {
     ASSERT_TRUE(SetVectorIsa(isa));
+    // Another state first (positions moved, other rates), with and without the tangent.
+    Eigen::VectorXd d_other = d, v_other = 2.0 * v, a_other = -a;
+    for (int i = 0; i < n; ++i) d_other(i) += Random(rng, 0.5)(2);
+    ASSERT_TRUE(solver.Evaluate(d_other.data(), v_other.data(), a_other.data(), inertia.data(), force.data(), &w));
+    ASSERT_TRUE(solver.Evaluate(d_other.data(), v.data(), a.data(), inertia.data(), force.data(), nullptr));
     ASSERT_TRUE(solver.Evaluate(d.data(), v.data(), a.data(), inertia.data(), force.data(), &w));
     int diff = 0;
-    for (int i = 0; i < nb; ++i) {
-      diff += DifferingBits(solver.tangent().diag[i], diag[i]);
+    for (int i = 0; i < nb; ++i) diff += DifferingBits(solver.tangent().diag[i], diag[i]);
+    for (int i = 0; i < ne - 1; ++i) {
       diff += DifferingBits(Vec3(force.segment<3>(3 * i)), g[i + 1]);
       diff += DifferingBits(Vec3(inertia.segment<3>(3 * i)), in[i + 1]);
     }
+    if (top_coupled) diff += DifferingBits(solver.top_g(), g[ne]) + DifferingBits(solver.top_inertia(), in[ne]);
     for (int i = 0; i + 1 < nb; ++i)
       diff += DifferingBits(solver.tangent().upper[i], upper[i]) + DifferingBits(solver.tangent().lower[i], lower[i]);
     for (int e = 0; e < ne; ++e) diff += SameBits(solver.tensions()[e], tension[e]) ? 0 : 1;
-    EXPECT_EQ(diff, 0) << VectorIsaName(isa)
+    EXPECT_EQ(diff, 0) << VectorIsaName(isa) << (top_coupled ? ", top coupled" : "")
                        << ": doubles of the assembled residual, inertia, tangent and tensions differing";
   }
   EXPECT_GT(slack, 0) << "the scattered nodes should leave some cable element slack";
 }
+
+TEST(TrussKernel, LineAssemblyGivesTheElementByElementBits) { CheckLineAssembly(false); }
+TEST(TrussKernel, CoupledLineAssemblyGivesTheElementByElementBits) { CheckLineAssembly(true); }
 
 }  // namespace
 }  // namespace fps::engine

@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <limits>
+#include <type_traits>
 
 #include "engine/core/error.h"
 #include "engine/core/ramp.h"
@@ -29,6 +31,51 @@ LineSolver::LineSolver(const LineModel& model, const FluidField* fluid, const To
                "line '" << model_.name << "': kinematics_interval_s needs a field with wave samples");
     grid_.emplace(model_.kinematics_interval_s, static_cast<std::size_t>(nn));
   }
+  step_inputs_.resize((nn - 1 + kTrussLanes - 1) / kTrussLanes);
+  PackElementProperties();
+}
+
+void LineSolver::PackElementProperties() {
+  const int ne = model_.num_elements();
+  for (int b = 0; b < static_cast<int>(step_inputs_.size()); ++b) {
+    TrussBlockStepInputs& in = step_inputs_[b];
+    for (int l = 0; l < kTrussLanes; ++l) {
+      const ElementProps& p = model_.elements[std::min(b * kTrussLanes + l, ne - 1)];
+      in.L0[l] = p.L0;
+      in.EA[l] = p.EA;
+      in.c_axial[l] = p.c_axial;
+      in.mass[l] = p.mass;
+      in.wet_weight[l] = p.wet_weight;
+      in.drag_n[l] = p.drag_n;
+      in.drag_t[l] = p.drag_t;
+      in.added_n[l] = p.added_n;
+      in.added_t[l] = p.added_t;
+      in.displaced[l] = p.displaced;
+      in.cable[l] = !p.compression && !allow_compression_ ? 1.0 : 0.0;
+    }
+  }
+}
+
+void LineSolver::SetAllowCompression(bool allow) {
+  allow_compression_ = allow;
+  PackElementProperties();
+}
+
+void LineSolver::PackFluid() {
+  const int ne = model_.num_elements();
+  const double* uf = uf_[0].data();
+  const double* af = af_[0].data();
+  for (int b = 0; b < static_cast<int>(step_inputs_.size()); ++b) {
+    TrussBlockStepInputs& in = step_inputs_[b];
+    const int e0 = b * kTrussLanes, last = std::min(kTrussLanes, ne - e0) - 1;
+    for (int c = 0; c < 3; ++c)
+      for (int l = 0; l < kTrussLanes; ++l) {
+        const int i1 = 3 * (e0 + std::min(l, last)) + c, i2 = i1 + 3;  // unused lanes repeat the last
+        in.ufm[c][l] = 0.5 * (uf[i1] + uf[i2]);
+        in.afm[c][l] = 0.5 * (af[i1] + af[i2]);
+      }
+  }
+  fluid_packed_ = true;
 }
 
 void LineSolver::SetSeabedSmoothing(double fraction) {
@@ -84,6 +131,7 @@ FieldScale LineSolver::ScaleAt(double t) const {
 
 void LineSolver::UpdateFluid(double t) {
   fluid_->Kinematics(x_, t, ScaleAt(t), uf_, af_);
+  fluid_packed_ = false;
 }
 
 void LineSolver::PrepareStep(double t_new, const double* d_last, const double* v_last) {
@@ -95,10 +143,12 @@ void LineSolver::PrepareStep(double t_new, const double* d_last, const double* v
     v_[i + 1] = Eigen::Map<const Vec3>(v_last + 3 * i);
   }
   if (!top_free_) x_.back() = top_x_;
-  if (grid_)
+  if (grid_) {
     grid_->Evaluate(*fluid_, x_, v_, t_new, schedule_.ramp_s, schedule_.ramp_current, uf_, af_);
-  else
+    fluid_packed_ = false;
+  } else {
     UpdateFluid(t_new);
+  }
   if (!top_coupled_) top_->Evaluate(t_new, &top_x_, &top_v_, &top_a_);
 }
 
@@ -106,11 +156,9 @@ bool LineSolver::Evaluate(const double* d, const double* v, const double* abar, 
                           double* force, const TangentWeights* w) {
   const int nn = model_.num_nodes();
   const int nu = num_unknown_nodes();
-  for (int i = 0; i < nu; ++i) {
-    x_[i + 1] = Eigen::Map<const Vec3>(d + 3 * i);
-    v_[i + 1] = Eigen::Map<const Vec3>(v + 3 * i);
-    abar_[i + 1] = Eigen::Map<const Vec3>(abar + 3 * i);
-  }
+  std::memcpy(x_[1].data(), d, sizeof(double) * 3 * nu);
+  std::memcpy(v_[1].data(), v, sizeof(double) * 3 * nu);
+  std::memcpy(abar_[1].data(), abar, sizeof(double) * 3 * nu);
   x_[0] = model_.anchor;
   v_[0].setZero();
   abar_[0].setZero();
@@ -119,56 +167,63 @@ bool LineSolver::Evaluate(const double* d, const double* v, const double* abar, 
     v_[nn - 1] = top_v_;
     abar_[nn - 1] = top_a_;
   }
-  for (int j = 0; j < nn; ++j) {
-    g_[j].setZero();
-    in_[j].setZero();
-  }
-  if (w != nullptr) J_.SetZero();
+  if (!fluid_packed_) PackFluid();
   const int nb = J_.size();
 
   double max_tension = 0.0;
   // The elements in blocks of kTrussLanes (EvaluateTrussBlock: EvaluateTruss vectorised across
-  // elements, the same bits), then added in element order exactly as one element at a time: each
-  // node's g and M a, and each tangent block, receive their contributions in the same order.
+  // elements, the same bits), then added in element order exactly as one element at a time into
+  // zeroed arrays: each node's g and M a, and each tangent block, receive their contributions in the
+  // same order. A node's or block's first contribution is written as 0.0 + c (the bits of adding c to
+  // a zero: -0.0 becomes +0.0), so nothing is zeroed first: element e writes node e + 1 and the
+  // blocks (e, e), (e-1, e), (e, e-1) first, and adds to node e and block (e-1, e-1), which element
+  // e - 1 wrote (node 0 is written by element 0).
   const int ne = nn - 1;
+  const double* X = x_[0].data();
+  const double* V = v_[0].data();
+  const double* A = abar_[0].data();
+  double* G = g_[0].data();
+  double* In = in_[0].data();
   TrussBlock& blk = block_;
-  for (int e0 = 0; e0 < ne; e0 += kTrussLanes) {
+  for (int e0 = 0, bk = 0; e0 < ne; e0 += kTrussLanes, ++bk) {
     const int lanes = std::min(kTrussLanes, ne - e0);
-    for (int l = 0; l < kTrussLanes; ++l) {
-      const int e = e0 + std::min(l, lanes - 1);  // unused lanes repeat the block's last element
-      const ElementProps& p = model_.elements[e];
-      blk.L0[l] = p.L0;
-      blk.EA[l] = p.EA;
-      blk.c_axial[l] = p.c_axial;
-      blk.mass[l] = p.mass;
-      blk.wet_weight[l] = p.wet_weight;
-      blk.drag_n[l] = p.drag_n;
-      blk.drag_t[l] = p.drag_t;
-      blk.added_n[l] = p.added_n;
-      blk.added_t[l] = p.added_t;
-      blk.displaced[l] = p.displaced;
-      blk.cable[l] = !p.compression && !allow_compression_ ? 1.0 : 0.0;
-      for (int c = 0; c < 3; ++c) {
-        blk.x1[c][l] = x_[e](c);
-        blk.x2[c][l] = x_[e + 1](c);
-        blk.v1[c][l] = v_[e](c);
-        blk.v2[c][l] = v_[e + 1](c);
-        blk.a1[c][l] = abar_[e](c);
-        blk.a2[c][l] = abar_[e + 1](c);
-        blk.uf1[c][l] = uf_[e](c);
-        blk.uf2[c][l] = uf_[e + 1](c);
-        blk.af1[c][l] = af_[e](c);
-        blk.af2[c][l] = af_[e + 1](c);
-      }
-    }
-    EvaluateTrussBlock(&blk, w);
+    // The nodes' kinematics (a full block with compile-time lane indices, so that the loop vectorises;
+    // the unused lanes of a partial block repeat its last element).
+    auto pack = [&](auto full) {
+      for (int c = 0; c < 3; ++c)
+        for (int l = 0; l < kTrussLanes; ++l) {
+          const int i1 = 3 * (e0 + (full ? l : std::min(l, lanes - 1))) + c, i2 = i1 + 3;
+          blk.x1[c][l] = X[i1];
+          blk.x2[c][l] = X[i2];
+          blk.v1[c][l] = V[i1];
+          blk.v2[c][l] = V[i2];
+          blk.a1[c][l] = A[i1];
+          blk.a2[c][l] = A[i2];
+        }
+    };
+    if (lanes == kTrussLanes)
+      pack(std::true_type{});
+    else
+      pack(std::false_type{});
+    EvaluateTrussBlock(&step_inputs_[bk], &blk, w);
     for (int l = 0; l < lanes; ++l) {
       const int e = e0 + l;
+      double* g1 = G + 3 * e;
+      double* n1 = In + 3 * e;
+      if (e == 0) {
+        for (int c = 0; c < 3; ++c) {
+          g1[c] = 0.0 + blk.g1[c][l];
+          n1[c] = 0.0 + blk.i1[c][l];
+        }
+      } else {
+        for (int c = 0; c < 3; ++c) {
+          g1[c] += blk.g1[c][l];
+          n1[c] += blk.i1[c][l];
+        }
+      }
       for (int c = 0; c < 3; ++c) {
-        g_[e](c) += blk.g1[c][l];
-        g_[e + 1](c) += blk.g2[c][l];
-        in_[e](c) += blk.i1[c][l];
-        in_[e + 1](c) += blk.i2[c][l];
+        g1[3 + c] = 0.0 + blk.g2[c][l];
+        n1[3 + c] = 0.0 + blk.i2[c][l];
       }
       tension_[e] = blk.tension[l];
       max_tension = std::max(max_tension, std::abs(blk.tension[l]));
@@ -176,13 +231,20 @@ bool LineSolver::Evaluate(const double* d, const double* v, const double* abar, 
         // Block b = node - 1, valid for 0 <= b < nb (nb = num_free_, or num_free_ + 1 with the top
         // node as the last block in coupled mode).
         const int bi = e - 1, bj = e;
-        const bool fi = bi >= 0, fj = bj < nb;
-        for (int q = 0; q < 9; ++q) {
-          if (fi) J_.diag[bi].data()[q] += blk.k00[q][l];
-          if (fj) J_.diag[bj].data()[q] += blk.k11[q][l];
-          if (fi && fj) {
-            J_.upper[bi].data()[q] += blk.k01[q][l];
-            J_.lower[bi].data()[q] += blk.k10[q][l];
+        if (bi >= 0) {
+          double* D = J_.diag[bi].data();
+          for (int q = 0; q < 9; ++q) D[q] += blk.k00[q][l];
+        }
+        if (bj < nb) {
+          double* D = J_.diag[bj].data();
+          for (int q = 0; q < 9; ++q) D[q] = 0.0 + blk.k11[q][l];
+          if (bi >= 0) {
+            double* U = J_.upper[bi].data();
+            double* L = J_.lower[bi].data();
+            for (int q = 0; q < 9; ++q) {
+              U[q] = 0.0 + blk.k01[q][l];
+              L[q] = 0.0 + blk.k10[q][l];
+            }
           }
         }
       }
@@ -260,7 +322,7 @@ LineStaticsResult LineSolver::SolveStatics(const StaticsSpec& spec, double t) {
   // carry no stiffness and the tangent is singular. Newton therefore iterates with the cable clip
   // off; the equilibrium it reaches is then checked to have no compressed cable element, and if it
   // has one it is re-solved from there with the clip on.
-  allow_compression_ = true;
+  SetAllowCompression(true);
   Eigen::VectorXd dtry(3 * num_free_);  // statics is outside the time loop: allocation is fine here
 
   // Round-off floor of the residual: an element force is (EA/L0) times a difference of coordinates
@@ -286,6 +348,7 @@ LineStaticsResult LineSolver::SolveStatics(const StaticsSpec& spec, double t) {
     auto residual = [&](const Eigen::VectorXd& d, const TangentWeights* tw) {
       for (int i = 0; i < num_free_; ++i) x_[i + 1] = d.segment<3>(3 * i);
       fluid_->Kinematics(x_, t, scale, uf_, af_);
+      fluid_packed_ = false;
       const bool ok = Evaluate(d.data(), work_v_.data(), work_a_.data(), work_i_.data(),
                                work_g_.data(), tw);
       if (!ok) return std::numeric_limits<double>::infinity();
@@ -333,7 +396,7 @@ LineStaticsResult LineSolver::SolveStatics(const StaticsSpec& spec, double t) {
       out.converged = newton(s, &out.iterations);
     }
   }
-  allow_compression_ = false;
+  SetAllowCompression(false);
   if (out.converged) {
     bool compressed = false;
     for (int e = 0; e < model_.num_elements(); ++e)

@@ -134,6 +134,11 @@ class LineSolver final : public NewmarkSystem {
 
  private:
   void SymmetrizeTangent();
+  // step_inputs_: the element properties, with the cable clip as allow_compression_ says.
+  void PackElementProperties();
+  // step_inputs_: the fluid kinematics uf_, af_ (after every change of them: fluid_packed_ = false).
+  void PackFluid();
+  void SetAllowCompression(bool allow);
 
   LineModel model_;
   const FluidField* fluid_;
@@ -161,6 +166,10 @@ class LineSolver final : public NewmarkSystem {
   Eigen::VectorXd work_d_, work_v_, work_a_, work_i_, work_g_, work_r_;
   std::optional<KinematicsTimeGrid> grid_;  // model_.kinematics_interval_s > 0
   TrussBlock block_;  // Evaluate's elements, kTrussLanes at a time (EvaluateTrussBlock)
+  // Per block of kTrussLanes elements (the last one's unused lanes repeat its last element): what the
+  // block reads that is fixed over a step, packed once (properties) and once per change of uf_, af_.
+  std::vector<TrussBlockStepInputs> step_inputs_;
+  bool fluid_packed_ = false;  // step_inputs_ holds the current uf_, af_
 };
 
 }  // namespace fps::engine

@@ -211,7 +211,8 @@ struct ResidualScratch {
 
 // The residual pass: TrussResult per lane, and (kTangent) the tangent's per-lane quantities.
 template <bool kTangent>
-[[gnu::always_inline]] inline void ResidualPass(TrussBlock* __restrict b, TangentScratch* __restrict t,
+[[gnu::always_inline]] inline void ResidualPass(const TrussBlockStepInputs* __restrict in, TrussBlock* __restrict b,
+                                               TangentScratch* __restrict t,
                                                double fx, double ix) {
   ResidualScratch r;
   for (int l = 0; l < kL; ++l) {
@@ -223,9 +224,9 @@ template <bool kTangent>
     const double dx0 = b->x2[0][l] - b->x1[0][l], dx1 = b->x2[1][l] - b->x1[1][l], dx2 = b->x2[2][l] - b->x1[2][l];
     const double len = r.len[l];
     const double e0 = dx0 / len, e1 = dx1 / len, e2 = dx2 / len;
-    const double ur0 = 0.5 * (b->uf1[0][l] + b->uf2[0][l]) - 0.5 * (b->v1[0][l] + b->v2[0][l]);
-    const double ur1 = 0.5 * (b->uf1[1][l] + b->uf2[1][l]) - 0.5 * (b->v1[1][l] + b->v2[1][l]);
-    const double ur2 = 0.5 * (b->uf1[2][l] + b->uf2[2][l]) - 0.5 * (b->v1[2][l] + b->v2[2][l]);
+    const double ur0 = in->ufm[0][l] - 0.5 * (b->v1[0][l] + b->v2[0][l]);
+    const double ur1 = in->ufm[1][l] - 0.5 * (b->v1[1][l] + b->v2[1][l]);
+    const double ur2 = in->ufm[2][l] - 0.5 * (b->v1[2][l] + b->v2[2][l]);
     const double s = Dot3(ur0, ur1, ur2, e0, e1, e2);
     const double urn0 = ur0 - s * e0, urn1 = ur1 - s * e1, urn2 = ur2 - s * e2;
     r.urn_norm[l] = Dot3(urn0, urn1, urn2, urn0, urn1, urn2);
@@ -235,36 +236,36 @@ template <bool kTangent>
     const double dx0 = b->x2[0][l] - b->x1[0][l], dx1 = b->x2[1][l] - b->x1[1][l], dx2 = b->x2[2][l] - b->x1[2][l];
     const double len = r.len[l];
     const double e0 = dx0 / len, e1 = dx1 / len, e2 = dx2 / len;
-    const double L0 = b->L0[l];
+    const double L0 = in->L0[l];
     // N = EA eps + c deps/dt
     const double dv0 = b->v2[0][l] - b->v1[0][l], dv1 = b->v2[1][l] - b->v1[1][l], dv2 = b->v2[2][l] - b->v1[2][l];
     const double strain = (len - L0) / L0;
     const double strain_rate = Dot3(e0, e1, e2, dv0, dv1, dv2) / L0;
-    const double N_raw = b->EA[l] * strain + b->c_axial[l] * strain_rate;
-    const bool slack = (b->cable[l] != 0.0) & (N_raw < 0.0);
+    const double N_raw = in->EA[l] * strain + in->c_axial[l] * strain_rate;
+    const bool slack = (in->cable[l] != 0.0) & (N_raw < 0.0);
     const double N = slack ? 0.0 : N_raw;
     // Morison (u_r and its normal part recomputed: the same operations as in the loop above)
-    const double ur0 = 0.5 * (b->uf1[0][l] + b->uf2[0][l]) - 0.5 * (b->v1[0][l] + b->v2[0][l]);
-    const double ur1 = 0.5 * (b->uf1[1][l] + b->uf2[1][l]) - 0.5 * (b->v1[1][l] + b->v2[1][l]);
-    const double ur2 = 0.5 * (b->uf1[2][l] + b->uf2[2][l]) - 0.5 * (b->v1[2][l] + b->v2[2][l]);
+    const double ur0 = in->ufm[0][l] - 0.5 * (b->v1[0][l] + b->v2[0][l]);
+    const double ur1 = in->ufm[1][l] - 0.5 * (b->v1[1][l] + b->v2[1][l]);
+    const double ur2 = in->ufm[2][l] - 0.5 * (b->v1[2][l] + b->v2[2][l]);
     const double s = Dot3(ur0, ur1, ur2, e0, e1, e2);
     const double urn0 = ur0 - s * e0, urn1 = ur1 - s * e1, urn2 = ur2 - s * e2;
     const double urn_norm = r.urn_norm[l];
-    const double drag_n = b->drag_n[l], drag_t = b->drag_t[l];
+    const double drag_n = in->drag_n[l], drag_t = in->drag_t[l];
     const double dnu = drag_n * urn_norm;
     const double dts = drag_t * Abs(s) * s;
     const double fd0 = dnu * urn0 + dts * e0, fd1 = dnu * urn1 + dts * e1, fd2 = dnu * urn2 + dts * e2;
-    const double af0 = 0.5 * (b->af1[0][l] + b->af2[0][l]), af1 = 0.5 * (b->af1[1][l] + b->af2[1][l]),
-                 af2 = 0.5 * (b->af1[2][l] + b->af2[2][l]);
+    const double af0 = in->afm[0][l], af1 = in->afm[1][l],
+                 af2 = in->afm[2][l];
     const double e_af = Dot3(e0, e1, e2, af0, af1, af2);
-    const double disp = b->displaced[l], added_n = b->added_n[l], added_t = b->added_t[l];
+    const double disp = in->displaced[l], added_n = in->added_n[l], added_t = in->added_t[l];
     const double at_eaf = added_t * e_af;
     const double ff0 = disp * af0 + added_n * (af0 - e_af * e0) + at_eaf * e0;
     const double ff1 = disp * af1 + added_n * (af1 - e_af * e1) + at_eaf * e1;
     const double ff2 = disp * af2 + added_n * (af2 - e_af * e2) + at_eaf * e2;
     // Residual
     const double h0 = 0.5 * (fd0 + ff0) - 0.0, h1 = 0.5 * (fd1 + ff1) - 0.0,
-                 h2 = 0.5 * (fd2 + ff2) - 0.5 * b->wet_weight[l];
+                 h2 = 0.5 * (fd2 + ff2) - 0.5 * in->wet_weight[l];
     const double mN = -N;
     b->g1[0][l] = mN * e0 - h0;
     b->g1[1][l] = mN * e1 - h1;
@@ -275,7 +276,7 @@ template <bool kTangent>
     const double a10 = b->a1[0][l], a11 = b->a1[1][l], a12 = b->a1[2][l];
     const double a20 = b->a2[0][l], a21 = b->a2[1][l], a22 = b->a2[2][l];
     const double e_a1 = Dot3(e0, e1, e2, a10, a11, a12), e_a2 = Dot3(e0, e1, e2, a20, a21, a22);
-    const double mass = b->mass[l];
+    const double mass = in->mass[l];
     const double at1 = added_t * e_a1, at2 = added_t * e_a2;
     b->i1[0][l] = 0.5 * (mass * a10 + added_n * (a10 - e_a1 * e0) + at1 * e0);
     b->i1[1][l] = 0.5 * (mass * a11 + added_n * (a11 - e_a1 * e1) + at1 * e1);
@@ -286,7 +287,7 @@ template <bool kTangent>
     b->tension[l] = N;
     b->strain[l] = strain;
     if constexpr (kTangent) {
-      const double c_axial = b->c_axial[l];
+      const double c_axial = in->c_axial[l];
       // P = I - e e^T; Eigen's Matrix3d * Vector3d with SSE2 packets: rows 0-1 as one packet, summed
       // over the columns in order; row 2 by the scalar unrolled reduction, last two terms first.
       const double P00 = 1.0 - e0 * e0, P01 = 0.0 - e0 * e1, P02 = 0.0 - e0 * e2;
@@ -304,7 +305,7 @@ template <bool kTangent>
       t->slack[l] = slack ? ~std::uint64_t{0} : 0;
       t->damping[l] = (!slack) & (c_axial != 0.0) ? ~std::uint64_t{0} : 0;
       t->has_w[l] = urn_norm > 0.0 ? ~std::uint64_t{0} : 0;
-      t->kax_e[l] = b->EA[l] / L0;
+      t->kax_e[l] = in->EA[l] / L0;
       t->kax_p[l] = N / len;
       t->kax_c[l] = c_axial / (L0 * len);
       t->cax_e[l] = c_axial / L0;
@@ -381,13 +382,14 @@ template <int i, int j>
 }
 
 template <bool kTangent>
-[[gnu::always_inline]] inline void BlockBody(TrussBlock* b, const TangentWeights* w) {
+[[gnu::always_inline]] inline void BlockBody(const TrussBlockStepInputs* in, TrussBlock* b,
+                                             const TangentWeights* w) {
   if constexpr (!kTangent) {
-    ResidualPass<false>(b, nullptr, 0.0, 0.0);
+    ResidualPass<false>(in, b, nullptr, 0.0, 0.0);
   } else {
     TangentScratch t;
     const double fx = w->force_x, fv = w->force_v, ix = w->inertia_x, m = w->mass;
-    ResidualPass<true>(b, &t, fx, ix);
+    ResidualPass<true>(in, b, &t, fx, ix);
     TangentEntry<0, 0>(b, &t, fx, fv, m);
     TangentEntry<1, 0>(b, &t, fx, fv, m);
     TangentEntry<2, 0>(b, &t, fx, fv, m);
@@ -400,39 +402,41 @@ template <bool kTangent>
   }
 }
 
-void BlockBaseline(TrussBlock* b, const TangentWeights* w) {
+void BlockBaseline(const TrussBlockStepInputs* in, TrussBlock* b, const TangentWeights* w) {
   if (w != nullptr)
-    BlockBody<true>(b, w);
+    BlockBody<true>(in, b, w);
   else
-    BlockBody<false>(b, w);
+    BlockBody<false>(in, b, w);
 }
 #if defined(__x86_64__) && defined(__GNUC__)
 #define FPS_TRUSS_X86_VARIANTS 1
-[[gnu::target("avx2")]] void BlockAvx2(TrussBlock* b, const TangentWeights* w) {
+[[gnu::target("avx2")]] void BlockAvx2(const TrussBlockStepInputs* in, TrussBlock* b, const TangentWeights* w) {
   if (w != nullptr)
-    BlockBody<true>(b, w);
+    BlockBody<true>(in, b, w);
   else
-    BlockBody<false>(b, w);
+    BlockBody<false>(in, b, w);
 }
-[[gnu::target("avx512f")]] void BlockAvx512(TrussBlock* b, const TangentWeights* w) {
+[[gnu::target("avx512f")]] void BlockAvx512(const TrussBlockStepInputs* in, TrussBlock* b, const TangentWeights* w) {
   if (w != nullptr)
-    BlockBody<true>(b, w);
+    BlockBody<true>(in, b, w);
   else
-    BlockBody<false>(b, w);
+    BlockBody<false>(in, b, w);
 }
 #endif
 
 }  // namespace
 
-void EvaluateTrussBlock(TrussBlock* block, const TangentWeights* w) {
+void EvaluateTrussBlock(const TrussBlockStepInputs* inputs, TrussBlock* block, const TangentWeights* w) {
 #ifdef FPS_TRUSS_X86_VARIANTS
   switch (ActiveVectorIsa()) {
-    case VectorIsa::kAvx512: return BlockAvx512(block, w);
-    case VectorIsa::kAvx2: return BlockAvx2(block, w);
+    case VectorIsa::kAvx512: return BlockAvx512(inputs, block, w);
+    case VectorIsa::kAvx2: return BlockAvx2(inputs, block, w);
     case VectorIsa::kBaseline: break;
   }
 #endif
-  BlockBaseline(block, w);
+  BlockBaseline(inputs, block, w);
 }
+
+void EvaluateTrussBlock(TrussBlock* block, const TangentWeights* w) { EvaluateTrussBlock(block, block, w); }
 
 }  // namespace fps::engine

@@ -43,15 +43,24 @@ struct TrussTangent {
 // kTrussLanes elements side by side (structure of arrays: lane l of every array is element l of the
 // block), for EvaluateTrussBlock. LineSolver packs its elements into blocks of this many.
 inline constexpr int kTrussLanes = 8;
-struct alignas(64) TrussBlock {
-  template <int N>
-  using Lanes = double[N][kTrussLanes];
-  // Inputs: ElementProps (cable = 1 where the no-compression clip applies: !compression and not
-  // allow_compression, else 0) and TrussKinematics, component k of a vector in row k.
+template <int N>
+using TrussLanes = double[N][kTrussLanes];
+// The block's inputs that do not change within a time step: the element properties (cable = 1 where
+// the no-compression clip applies: !compression and not allow_compression, else 0) and the frozen
+// fluid kinematics, of which the element reads only the midpoint values ufm = 0.5 * (uf1 + uf2) and
+// afm = 0.5 * (af1 + af2) (computed so, in these operations: EvaluateTruss's bits). LineSolver keeps
+// one per block of its line, packed when they change, and passes it beside its TrussBlock.
+struct alignas(64) TrussBlockStepInputs {
   double L0[kTrussLanes], EA[kTrussLanes], c_axial[kTrussLanes], mass[kTrussLanes], wet_weight[kTrussLanes],
       drag_n[kTrussLanes], drag_t[kTrussLanes], added_n[kTrussLanes], added_t[kTrussLanes],
       displaced[kTrussLanes], cable[kTrussLanes];
-  Lanes<3> x1, x2, v1, v2, a1, a2, uf1, uf2, af1, af2;
+  TrussLanes<3> ufm, afm;
+};
+struct alignas(64) TrussBlock : TrussBlockStepInputs {
+  template <int N>
+  using Lanes = TrussLanes<N>;
+  // Inputs: TrussBlockStepInputs and the rest of TrussKinematics, component k of a vector in row k.
+  Lanes<3> x1, x2, v1, v2, a1, a2;
   // Outputs: TrussResult, and the tangent blocks k00, k01, k10, k11 (entry (i, j) in row i + 3 j).
   Lanes<3> g1, g2, i1, i2;
   double tension[kTrussLanes], strain[kTrussLanes];
@@ -65,6 +74,9 @@ struct alignas(64) TrussBlock {
 // the one the Airy kernels use, airy_kernels.h ActiveVectorIsa; tests/truss_kernel_test.cc).
 // Lanes hold any finite element (fill unused ones with a copy of a used one). No allocation.
 void EvaluateTrussBlock(TrussBlock* block, const TangentWeights* w);
+// The same with the step inputs read from `inputs` instead of the block's own (its
+// TrussBlockStepInputs part is then not read): how LineSolver evaluates, without copying them.
+void EvaluateTrussBlock(const TrussBlockStepInputs* inputs, TrussBlock* block, const TangentWeights* w);
 
 // Evaluates the element's contributions; when tangent != nullptr also its weighted tangent.
 // Drag and fluid inertia use the element-midpoint relative kinematics (mean of the node values),
