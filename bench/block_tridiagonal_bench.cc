@@ -1,5 +1,9 @@
-// Cost of one line's Newton solve: block LU vs block LDL^T, B = 3 (truss), per block row.
-// n = 130 is a typical line discretisation; n = 1000 shows the O(n) scaling once data leaves L1.
+// Cost of one line's Newton solve: block LU vs block LDL^T, B = 3 (truss) and B = 6 (frame), per block
+// row. n = 130 is a typical line discretisation; n = 1000 shows the O(n) scaling once data leaves L1.
+//
+// namespace reference holds a copy (detail namespace renamed old_detail) of the solvers as they were
+// before the faster factorisation (docs/performance.md §11): a BENCHMARK BASELINE only, so that old
+// and new run side by side in one process on the same matrices. Nothing outside this file uses it.
 #include "engine/solvers/block_tridiagonal.h"
 
 #include <benchmark/benchmark.h>
@@ -9,26 +13,236 @@
 #include <vector>
 
 namespace fps::engine {
-namespace {
+namespace reference {
 
-constexpr int kB = 3;
+// ---- Baseline copy (pre-§11 engine/solvers/block_tridiagonal.h); do not edit. ----
+namespace old_detail {
+
+// Inverts pivot D into d_inv and reports whether D is acceptable (finite, rcond >= min_rcond).
+// The rcond is exact in the 1-norm because the inverse is formed anyway; written as !(x >= t) so
+// that NaN fails.
+template <int B>
+bool InvertPivot(const Eigen::Matrix<double, B, B>& d, double min_rcond,
+                 Eigen::Matrix<double, B, B>& d_inv) {
+  d_inv = d.inverse();
+  const double norm_d = d.cwiseAbs().colwise().sum().maxCoeff();
+  const double norm_d_inv = d_inv.cwiseAbs().colwise().sum().maxCoeff();
+  const double rcond = 1.0 / (norm_d * norm_d_inv);
+  return std::isfinite(norm_d) && std::isfinite(norm_d_inv) && rcond >= min_rcond;
+}
+
+}  // namespace old_detail
+
+// General (nonsymmetric) block LU without pivoting. See the equations at the top of this file.
+template <int B>
+class BlockTridiagonalLu {
+ public:
+  using Block = Eigen::Matrix<double, B, B>;
+  using Vec = Eigen::Matrix<double, B, 1>;
+  static constexpr int kBlockSize = B;
+  static constexpr bool kSymmetricOnly = false;
+
+  explicit BlockTridiagonalLu(BlockTridiagonalParams params = {}) : params_(params) {}
+
+  // Allocates for systems of up to num_blocks block rows.
+  void Reserve(int num_blocks) {
+    d_inv_.reserve(num_blocks);
+    l_.reserve(num_blocks);
+    w_.reserve(num_blocks);
+  }
+
+  // Factorises A. Returns false and sets failed_block() to the first pivot D_k that is non-finite or
+  // has rcond below params.min_pivot_rcond; D_0..D_{k-1} stay valid. If only the last pivot fails
+  // (failed_block() == size-1) LastPivot(), ForwardSubstitute() and BackSubstituteFromLast() are still
+  // valid: condensation onto the top node does not need D_{n-1} to be invertible on its own.
+  bool Factorize(const BlockTridiagonalMatrix<B>& a) {
+    const int n = a.size();
+    FPS_DEMAND(n >= 1, "n=" << n);
+    FPS_DEMAND(static_cast<int>(a.lower.size()) == n - 1 && static_cast<int>(a.upper.size()) == n - 1,
+               "n=" << n << " lower=" << a.lower.size() << " upper=" << a.upper.size());
+    // resize() within the reserved capacity does not allocate.
+    d_inv_.resize(n);
+    l_.resize(n - 1);
+    w_.resize(n - 1);
+    n_ = n;
+    failed_block_ = -1;
+
+    last_pivot_ = a.diag[0];
+    for (int i = 0; i + 1 < n; ++i) {
+      if (!old_detail::InvertPivot<B>(last_pivot_, params_.min_pivot_rcond, d_inv_[i])) {
+        failed_block_ = i;
+        return false;
+      }
+      l_[i].noalias() = a.lower[i] * d_inv_[i];
+      w_[i].noalias() = d_inv_[i] * a.upper[i];
+      last_pivot_ = a.diag[i + 1];
+      last_pivot_.noalias() -= a.lower[i] * w_[i];
+    }
+    if (!old_detail::InvertPivot<B>(last_pivot_, params_.min_pivot_rcond,
+                                                  d_inv_[n - 1])) {
+      failed_block_ = n - 1;
+      return false;
+    }
+    return true;
+  }
+
+  // Solves A x = b in place; b has length B * size().
+  void Solve(double* b) const {
+    ForwardSubstitute(b);
+    BackSubstitute(b);
+  }
+
+  // D_{n-1} = A_nn - A_nI A_II^{-1} A_In.
+  const Block& LastPivot() const { return last_pivot_; }
+
+  // L y = b in place; afterwards the last block holds g = b_n - A_nI A_II^{-1} b_I.
+  void ForwardSubstitute(double* b) const {
+    for (int i = 0; i + 1 < n_; ++i) {
+      Eigen::Map<Vec>(b + B * (i + 1)).noalias() -= l_[i] * Eigen::Map<const Vec>(b + B * i);
+    }
+  }
+
+  // U x = y in place (y from ForwardSubstitute); solves the last block with D_{n-1}^{-1} first.
+  void BackSubstitute(double* b) const {
+    Eigen::Map<Vec> last(b + B * (n_ - 1));
+    const Vec x_last = d_inv_[n_ - 1] * last;
+    last = x_last;
+    BackSubstituteFromLast(b);
+  }
+
+  // U x = y in place for blocks 0..n-2, when the last block of b already holds x_{n-1} (e.g. the top
+  // node's solution from the coupled, condensed system).
+  void BackSubstituteFromLast(double* b) const {
+    for (int i = n_ - 2; i >= 0; --i) {
+      Eigen::Map<Vec> bi(b + B * i);
+      const Vec z = d_inv_[i] * bi;
+      bi.noalias() = z - w_[i] * Eigen::Map<const Vec>(b + B * (i + 1));
+    }
+  }
+
+  int size() const { return n_; }
+  int failed_block() const { return failed_block_; }
+
+ private:
+  BlockTridiagonalParams params_;
+  int n_ = 0;
+  int failed_block_ = -1;
+  std::vector<Block> d_inv_;  // D_i^{-1}, i in [0, n)
+  std::vector<Block> l_;      // L_i = lower[i] D_i^{-1}
+  std::vector<Block> w_;      // W_i = D_i^{-1} upper[i]
+  Block last_pivot_ = Block::Zero();
+};
+
+// Symmetric block LDL^T. Reads only diag (assumed symmetric) and lower; upper is ignored.
+template <int B>
+class BlockTridiagonalLdlt {
+ public:
+  using Block = Eigen::Matrix<double, B, B>;
+  using Vec = Eigen::Matrix<double, B, 1>;
+  static constexpr int kBlockSize = B;
+  static constexpr bool kSymmetricOnly = true;
+
+  explicit BlockTridiagonalLdlt(BlockTridiagonalParams params = {}) : params_(params) {}
+
+  void Reserve(int num_blocks) {
+    d_inv_.reserve(num_blocks);
+    l_.reserve(num_blocks);
+  }
+
+  // Same contract as BlockTridiagonalLu::Factorize.
+  bool Factorize(const BlockTridiagonalMatrix<B>& a) {
+    const int n = a.size();
+    FPS_DEMAND(n >= 1, "n=" << n);
+    FPS_DEMAND(static_cast<int>(a.lower.size()) == n - 1, "n=" << n << " lower=" << a.lower.size());
+    d_inv_.resize(n);
+    l_.resize(n - 1);
+    n_ = n;
+    failed_block_ = -1;
+
+    last_pivot_ = a.diag[0];
+    for (int i = 0; i + 1 < n; ++i) {
+      if (!old_detail::InvertPivot<B>(last_pivot_, params_.min_pivot_rcond, d_inv_[i])) {
+        failed_block_ = i;
+        return false;
+      }
+      l_[i].noalias() = a.lower[i] * d_inv_[i];
+      last_pivot_ = a.diag[i + 1];
+      last_pivot_.noalias() -= l_[i] * a.lower[i].transpose();
+      // Rounding makes L_i lower[i]^T slightly unsymmetric; re-symmetrise so every pivot (and
+      // LastPivot, which condensation hands to a symmetric coupled solver) stays exactly symmetric.
+      last_pivot_ = 0.5 * (last_pivot_ + last_pivot_.transpose()).eval();
+    }
+    if (!old_detail::InvertPivot<B>(last_pivot_, params_.min_pivot_rcond,
+                                                  d_inv_[n - 1])) {
+      failed_block_ = n - 1;
+      return false;
+    }
+    return true;
+  }
+
+  void Solve(double* b) const {
+    ForwardSubstitute(b);
+    BackSubstitute(b);
+  }
+
+  const Block& LastPivot() const { return last_pivot_; }
+
+  void ForwardSubstitute(double* b) const {
+    for (int i = 0; i + 1 < n_; ++i) {
+      Eigen::Map<Vec>(b + B * (i + 1)).noalias() -= l_[i] * Eigen::Map<const Vec>(b + B * i);
+    }
+  }
+
+  void BackSubstitute(double* b) const {
+    Eigen::Map<Vec> last(b + B * (n_ - 1));
+    const Vec x_last = d_inv_[n_ - 1] * last;
+    last = x_last;
+    BackSubstituteFromLast(b);
+  }
+
+  void BackSubstituteFromLast(double* b) const {
+    for (int i = n_ - 2; i >= 0; --i) {
+      Eigen::Map<Vec> bi(b + B * i);
+      const Vec z = d_inv_[i] * bi;
+      bi.noalias() = z - l_[i].transpose() * Eigen::Map<const Vec>(b + B * (i + 1));
+    }
+  }
+
+  int size() const { return n_; }
+  int failed_block() const { return failed_block_; }
+
+ private:
+  BlockTridiagonalParams params_;
+  int n_ = 0;
+  int failed_block_ = -1;
+  std::vector<Block> d_inv_;  // D_i^{-1}, i in [0, n)
+  std::vector<Block> l_;      // L_i = lower[i] D_i^{-1}
+  Block last_pivot_ = Block::Zero();
+};
+
+// ---- End of baseline copy. ----
+
+}  // namespace reference
+
+namespace {
 
 // Symmetric, block diagonally dominant: a dynamic tangent (mass/(beta dt^2) + stiffness). Symmetric so
 // that LU and LDL^T factorise the same matrix; LU does not exploit the symmetry.
-BlockTridiagonalMatrix<kB> MakeDynamicTangent(int n) {
+template <int B>
+BlockTridiagonalMatrix<B> MakeDynamicTangent(int n) {
   std::mt19937_64 engine(0xbe7c4);
   auto uniform = [&engine] { return static_cast<double>(engine() >> 11) * 0x1.0p-53 * 2.0 - 1.0; };
-  BlockTridiagonalMatrix<kB> a;
+  BlockTridiagonalMatrix<B> a;
   a.Resize(n);
   for (int i = 0; i + 1 < n; ++i) {
-    for (int c = 0; c < kB; ++c)
-      for (int r = 0; r < kB; ++r) a.lower[i](r, c) = uniform();
+    for (int c = 0; c < B; ++c)
+      for (int r = 0; r < B; ++r) a.lower[i](r, c) = uniform();
     a.upper[i] = a.lower[i].transpose();
   }
   for (int i = 0; i < n; ++i) {
-    for (int c = 0; c < kB; ++c)
+    for (int c = 0; c < B; ++c)
       for (int r = 0; r <= c; ++r) a.diag[i](r, c) = a.diag[i](c, r) = uniform();
-    a.diag[i] += 20.0 * Eigen::Matrix3d::Identity();
+    a.diag[i] += (20.0 * B / 3.0) * Eigen::Matrix<double, B, B>::Identity();
   }
   return a;
 }
@@ -42,9 +256,10 @@ void SetCounters(benchmark::State& state, int n) {
 
 template <class Solver>
 void BM_FactorizeSolve(benchmark::State& state) {
+  constexpr int B = Solver::kBlockSize;
   const int n = static_cast<int>(state.range(0));
-  const BlockTridiagonalMatrix<kB> a = MakeDynamicTangent(n);
-  const std::vector<double> rhs(kB * n, 1.0);
+  const BlockTridiagonalMatrix<B> a = MakeDynamicTangent<B>(n);
+  const std::vector<double> rhs(B * n, 1.0);
   std::vector<double> b = rhs;
   Solver solver;
   solver.Reserve(n);
@@ -62,9 +277,10 @@ void BM_FactorizeSolve(benchmark::State& state) {
 // Solve alone: the cost per Newton iteration when a tangent is reused (modified Newton).
 template <class Solver>
 void BM_Solve(benchmark::State& state) {
+  constexpr int B = Solver::kBlockSize;
   const int n = static_cast<int>(state.range(0));
-  const BlockTridiagonalMatrix<kB> a = MakeDynamicTangent(n);
-  const std::vector<double> rhs(kB * n, 1.0);
+  const BlockTridiagonalMatrix<B> a = MakeDynamicTangent<B>(n);
+  const std::vector<double> rhs(B * n, 1.0);
   std::vector<double> b = rhs;
   Solver solver;
   solver.Reserve(n);
@@ -78,10 +294,21 @@ void BM_Solve(benchmark::State& state) {
   SetCounters(state, n);
 }
 
-BENCHMARK(BM_FactorizeSolve<BlockTridiagonalLu<kB>>)->Arg(130)->Arg(1000);
-BENCHMARK(BM_FactorizeSolve<BlockTridiagonalLdlt<kB>>)->Arg(130)->Arg(1000);
-BENCHMARK(BM_Solve<BlockTridiagonalLu<kB>>)->Arg(130)->Arg(1000);
-BENCHMARK(BM_Solve<BlockTridiagonalLdlt<kB>>)->Arg(130)->Arg(1000);
+// New and reference registered next to each other, so that each pair runs within seconds.
+#define FPS_BTD_BENCH(B)                                                                          \
+  BENCHMARK(BM_FactorizeSolve<BlockTridiagonalLu<B>>)->Arg(130)->Arg(1000);                       \
+  BENCHMARK(BM_FactorizeSolve<reference::BlockTridiagonalLu<B>>)->Arg(130)->Arg(1000);            \
+  BENCHMARK(BM_FactorizeSolve<BlockTridiagonalLdlt<B>>)->Arg(130)->Arg(1000);                     \
+  BENCHMARK(BM_FactorizeSolve<reference::BlockTridiagonalLdlt<B>>)->Arg(130)->Arg(1000);          \
+  BENCHMARK(BM_Solve<BlockTridiagonalLu<B>>)->Arg(130)->Arg(1000);                                \
+  BENCHMARK(BM_Solve<reference::BlockTridiagonalLu<B>>)->Arg(130)->Arg(1000);                     \
+  BENCHMARK(BM_Solve<BlockTridiagonalLdlt<B>>)->Arg(130)->Arg(1000);                              \
+  BENCHMARK(BM_Solve<reference::BlockTridiagonalLdlt<B>>)->Arg(130)->Arg(1000)
+
+FPS_BTD_BENCH(3);
+FPS_BTD_BENCH(6);
+
+#undef FPS_BTD_BENCH
 
 }  // namespace
 }  // namespace fps::engine

@@ -5,6 +5,7 @@
 
 #include <Eigen/Dense>
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <cstdint>
@@ -12,6 +13,7 @@
 #include <limits>
 #include <new>
 #include <random>
+#include <string>
 #include <vector>
 
 // Counts heap allocations so the "allocation-free after Reserve" promise is tested, not assumed.
@@ -377,6 +379,225 @@ TYPED_TEST(BlockTridiagonalSolverTest, FactorizeAndSolveDoNotAllocateAfterReserv
   a.diag[0].setIdentity();
   EXPECT_FALSE(solver.Factorize(a));  // refactorising (here: failing at D_1) reuses the storage
   EXPECT_EQ(g_allocations.load() - start, 0);
+}
+
+
+// --- The factorisation of docs/performance.md §11 (no stored L_i, hand-written B = 3 pivots) ---------
+
+// The solution and the condensation contract of engine/coupling/strong_coupling.cc against dense
+// references, on block diagonally dominant matrices (the dynamic tangent) at the sizes the brief of §11
+// names: n = 1, 2, 3 (edge cases of the sweeps) and 130 (a typical line). Tolerances as in
+// CheckAgainstDense (kForwardErrorFactor * eps * cond); the measured worst ratio error / (eps * cond)
+// is recorded as a test property (--gtest_output=xml shows it).
+template <class Solver>
+void CheckSolutionAndContract(const BlockTridiagonalMatrix<Solver::kBlockSize>& a, Random& rng,
+                              double& worst_ratio) {
+  constexpr int B = Solver::kBlockSize;
+  const int n = a.size();
+  const Dense dense = ToDense(a);
+  const DenseVec b = RandomRhs<B>(n, rng);
+  const Eigen::PartialPivLU<Dense> dense_lu(dense);
+  const DenseVec x_ref = dense_lu.solve(b);
+  const double cond = 1.0 / dense_lu.rcond();
+
+  Solver solver;
+  solver.Reserve(n);
+  ASSERT_TRUE(solver.Factorize(a)) << "failed_block=" << solver.failed_block();
+
+  DenseVec x = b;
+  solver.Solve(x.data());
+  const double solve_error = RelativeError(x, x_ref);
+  EXPECT_LE(solve_error, kForwardErrorFactor * kEps * cond) << "cond=" << cond;
+  worst_ratio = std::max(worst_ratio, solve_error / (kEps * cond));
+
+  // ForwardSubstitute: last block = g = b_n - A_nI A_II^{-1} b_I; LastPivot = S.
+  const DenseCondensation ref = Condense<B>(dense, b);
+  const double s_tol = kForwardErrorFactor * kEps * ref.cond_interior;
+  DenseVec e = b;
+  solver.ForwardSubstitute(e.data());
+  EXPECT_LE((e.tail(B) - ref.g).norm() / ref.g.norm(), s_tol);
+  EXPECT_LE((solver.LastPivot() - ref.s).norm() / ref.s.norm(), s_tol);
+
+  // BackSubstituteFromLast with the DENSE solution's last block (not the solver's own) reproduces
+  // the dense solution: the interior blocks depend on x_{n-1} exactly as A prescribes.
+  e.tail(B) = x_ref.tail(B);
+  const long allocations = g_allocations.load();
+  solver.BackSubstituteFromLast(e.data());
+  EXPECT_EQ(g_allocations.load() - allocations, 0);
+  const double contract_error = RelativeError(e, x_ref);
+  EXPECT_LE(contract_error, kForwardErrorFactor * kEps * cond) << "cond=" << cond;
+  worst_ratio = std::max(worst_ratio, contract_error / (kEps * cond));
+}
+
+TYPED_TEST(BlockTridiagonalLuTest, SolutionAndCondensationContractMatchDense) {
+  constexpr int B = TypeParam::kBlockSize;
+  Random rng(0x5eed0007 + B);
+  double worst_ratio = 0.0;
+  for (int n : {1, 2, 3, 130}) {
+    for (int repeat = 0; repeat < 3; ++repeat) {
+      SCOPED_TRACE(::testing::Message() << "n=" << n << " repeat=" << repeat);
+      CheckSolutionAndContract<TypeParam>(MakeDominantNonsymmetric<B>(n, rng), rng, worst_ratio);
+    }
+  }
+  ::testing::Test::RecordProperty("worst_error_over_eps_cond", std::to_string(worst_ratio));
+}
+
+TYPED_TEST(BlockTridiagonalSolverTest, SpdSolutionAndCondensationContractMatchDense) {
+  constexpr int B = TypeParam::kBlockSize;
+  Random rng(0x5eed0008 + B);
+  double worst_ratio = 0.0;
+  for (int n : {1, 2, 3, 130}) {
+    SCOPED_TRACE(::testing::Message() << "n=" << n);
+    CheckSolutionAndContract<TypeParam>(MakeSpd<B>(n, rng), rng, worst_ratio);
+  }
+  ::testing::Test::RecordProperty("worst_error_over_eps_cond", std::to_string(worst_ratio));
+}
+
+// The coupled-top case (FrameLineSolver with top_coupled_): only the last pivot is singular, Factorize
+// reports failed_block() == n-1, and LastPivot / ForwardSubstitute / BackSubstituteFromLast still give
+// the dense condensation (S itself is singular, so the last block comes from the dense solution of a
+// regularised system that shares the interior blocks).
+TYPED_TEST(BlockTridiagonalSolverTest, CondensationValidWhenOnlyTheLastPivotFails) {
+  constexpr int B = TypeParam::kBlockSize;
+  constexpr int kN = 17;
+  Random rng(0x5eed0009 + B);
+  const auto a = MakeSingularPivot<B>(kN, kN - 1, rng);
+  TypeParam solver;
+  solver.Reserve(kN);
+  EXPECT_FALSE(solver.Factorize(a));
+  ASSERT_EQ(solver.failed_block(), kN - 1);
+
+  const Dense dense = ToDense(a);
+  const DenseVec b = RandomRhs<B>(kN, rng);
+  const DenseCondensation ref = Condense<B>(dense, b);
+  const double s_tol = kForwardErrorFactor * kEps * ref.cond_interior;
+  EXPECT_LE((solver.LastPivot() - ref.s).norm() / ref.s.norm(), s_tol);
+  DenseVec e = b;
+  solver.ForwardSubstitute(e.data());
+  EXPECT_LE((e.tail(B) - ref.g).norm() / ref.g.norm(), s_tol);
+
+  // Adding I to the last diagonal block changes only S (to S + I), not the interior elimination.
+  Dense regularised = dense;
+  regularised.bottomRightCorner(B, B) += Dense::Identity(B, B);
+  const Eigen::PartialPivLU<Dense> dense_lu(regularised);
+  const DenseVec x_ref = dense_lu.solve(b);
+  e.tail(B) = x_ref.tail(B);
+  solver.BackSubstituteFromLast(e.data());
+  EXPECT_LE(RelativeError(e, x_ref), kForwardErrorFactor * kEps / dense_lu.rcond());
+}
+
+// A badly conditioned (not singular) pivot at block k: R with eigenvalues 1, ..., 1, delta in a random
+// orthonormal basis placed as in MakeSingularPivot, so D_k = R + O(eps) and rcond(D_k) ~ delta. With
+// min_pivot_rcond = 1e-6 (far above the rounding in D_k): delta = 1e-8 is rejected at k, 1e-4 accepted.
+template <int B>
+BlockTridiagonalMatrix<B> MakeIllConditionedPivot(int n, int k, double delta, Random& rng) {
+  using Block = Eigen::Matrix<double, B, B>;
+  BlockTridiagonalMatrix<B> a = MakeSpd<B>(n, rng);
+  const Eigen::HouseholderQR<Block> qr(rng.Block<B>());
+  const Block q = qr.householderQ();
+  Eigen::Matrix<double, B, 1> eig = Eigen::Matrix<double, B, 1>::Ones();
+  eig(B - 1) = delta;
+  const Block r = q * eig.asDiagonal() * q.transpose();
+  Block coupling = Block::Zero();
+  if (k > 0) {
+    const Dense dense = ToDense(a);
+    const int m = B * (k - 1);
+    Dense d_prev = dense.block(m, m, B, B);
+    if (m > 0) {
+      d_prev -= dense.block(m, 0, B, m) *
+                Eigen::PartialPivLU<Dense>(dense.topLeftCorner(m, m)).solve(Dense(dense.block(0, m, m, B)));
+    }
+    coupling = a.lower[k - 1] * Block(d_prev).inverse() * a.lower[k - 1].transpose();
+  }
+  a.diag[k] = (0.5 * (coupling + coupling.transpose() + r + r.transpose())).eval();
+  return a;
+}
+
+TYPED_TEST(BlockTridiagonalSolverTest, IllConditionedPivotIsReportedAtItsBlock) {
+  constexpr int B = TypeParam::kBlockSize;
+  constexpr int kN = 17;
+  BlockTridiagonalParams params;
+  params.min_pivot_rcond = 1e-6;
+  Random rng(0x5eed000a + B);
+  for (int k : {0, 1, 9, kN - 1}) {
+    SCOPED_TRACE(::testing::Message() << "k=" << k);
+    TypeParam solver(params);
+    solver.Reserve(kN);
+    EXPECT_FALSE(solver.Factorize(MakeIllConditionedPivot<B>(kN, k, 1e-8, rng)));
+    EXPECT_EQ(solver.failed_block(), k);
+    EXPECT_TRUE(solver.Factorize(MakeIllConditionedPivot<B>(kN, k, 1e-4, rng)));
+    EXPECT_EQ(solver.failed_block(), -1);
+  }
+}
+
+// The hand-written 3x3 inverse and its acceptance test. The inverse is checked against the inverse of
+// the same (double) matrix computed in long double (64-bit significand: its own error is ~2^-64 cond,
+// negligible); Eigen's double inverse(), the previous implementation, is measured the same way so the
+// two accuracies can be compared (both recorded as properties). rcond against Eigen's 1-norms.
+TEST(InvertPivot3Test, MatchesLongDoubleInverseAndEigenRcond) {
+  // Inverse: adjugate / determinant errs by a modest multiple of eps * cond relative to ||D^{-1}||_F
+  // (cond in the 1-norm; each cofactor is a rounded 2x2 determinant, the determinant a rounded dot
+  // product of them). Measured over these 200 matrices: 12.6 for InvertPivot3 and 10.4 for Eigen's
+  // inverse() (the implementation it replaces), i.e. the same accuracy; 30 leaves room for other seeds,
+  // while a wrong cofactor or sign gives errors of order ||D^{-1}||, i.e. 1/(eps cond) times more.
+  constexpr double kInverseTolFactor = 30.0;
+  // rcond: the acceptance threshold is placed this relative distance below / above the reference
+  // rcond. Both rconds come from inverses whose entries agree to c * eps * cond with c modest (<= 100),
+  // i.e. <= 2.2e-8 relative for the cond <= 1e6 used below; 1e-6 is 45 times that. (At cond = 1e8 the
+  // two rconds already differ by more than 1e-6: a threshold that close to rcond is round-off.)
+  constexpr double kThresholdMargin = 1e-6;
+  using Mat = Eigen::Matrix3d;
+  using MatL = Eigen::Matrix<long double, 3, 3>;
+  Random rng(0x5eed000b);
+  double worst_new = 0.0, worst_eigen = 0.0;
+  for (int trial = 0; trial < 200; ++trial) {
+    // Random matrices with singular values 1, sqrt(s_min), s_min, s_min = 10^-(trial % 7): cond <= 1e6.
+    const Mat u = Eigen::HouseholderQR<Mat>(rng.Block<3>()).householderQ();
+    const Mat v = Eigen::HouseholderQR<Mat>(rng.Block<3>()).householderQ();
+    const double s_min = std::pow(10.0, -(trial % 7));
+    const Mat d = rng.Uniform(0.1, 1e3) * (u * Eigen::Vector3d(1.0, std::sqrt(s_min), s_min).asDiagonal() * v);
+    const MatL exact_l = Eigen::PartialPivLU<MatL>(d.cast<long double>()).inverse();
+    const Mat exact = exact_l.cast<double>();
+    const Mat eigen_inv = d.inverse();
+    const double ref_rcond = 1.0 / (d.cwiseAbs().colwise().sum().maxCoeff() *
+                                    eigen_inv.cwiseAbs().colwise().sum().maxCoeff());
+    Mat inv;
+    ASSERT_TRUE(block_tridiagonal_detail::InvertPivot<3>(d, ref_rcond * (1.0 - kThresholdMargin), inv))
+        << "trial=" << trial << " rcond=" << ref_rcond;
+    EXPECT_FALSE(block_tridiagonal_detail::InvertPivot<3>(d, ref_rcond * (1.0 + kThresholdMargin), inv))
+        << "trial=" << trial;
+    const double unit = kEps / ref_rcond * exact.norm();
+    const double err = (inv - exact).norm();
+    EXPECT_LE(err, kInverseTolFactor * unit) << "trial=" << trial;
+    worst_new = std::max(worst_new, err / unit);
+    worst_eigen = std::max(worst_eigen, (eigen_inv - exact).norm() / unit);
+  }
+  ::testing::Test::RecordProperty("worst_inverse_error_over_eps_cond", std::to_string(worst_new));
+  ::testing::Test::RecordProperty("eigen_worst_inverse_error_over_eps_cond", std::to_string(worst_eigen));
+}
+
+TEST(InvertPivot3Test, RejectsSingularAndNonFiniteEvenWithoutConditioningTest) {
+  constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  Eigen::Matrix3d inv;
+  // min_rcond = 0 disables only the conditioning test: exactly singular and non-finite pivots fail.
+  EXPECT_FALSE(block_tridiagonal_detail::InvertPivot<3>(Eigen::Matrix3d::Zero(), 0.0, inv));
+  Eigen::Matrix3d rank2 = Eigen::Matrix3d::Identity();
+  rank2(2, 2) = 0.0;
+  EXPECT_FALSE(block_tridiagonal_detail::InvertPivot<3>(rank2, 0.0, inv));
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c) {
+      for (double bad : {kNan, kInf, -kInf}) {
+        Eigen::Matrix3d d = Eigen::Matrix3d::Identity();
+        d(r, c) = bad;
+        EXPECT_FALSE(block_tridiagonal_detail::InvertPivot<3>(d, 0.0, inv)) << r << "," << c << " " << bad;
+      }
+    }
+  }
+  // A NaN threshold fails too (the test is written so that NaN never passes).
+  EXPECT_FALSE(block_tridiagonal_detail::InvertPivot<3>(Eigen::Matrix3d::Identity(), kNan, inv));
+  EXPECT_TRUE(block_tridiagonal_detail::InvertPivot<3>(Eigen::Matrix3d::Identity(), 1.0, inv));
+  EXPECT_EQ(inv, Eigen::Matrix3d::Identity());
 }
 
 }  // namespace

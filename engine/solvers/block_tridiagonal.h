@@ -8,28 +8,48 @@
 // Block LU without pivoting — the block Thomas algorithm (Golub & Van Loan, Matrix Computations,
 // 4th ed., §4.5.1 "Block tridiagonal systems"):
 //
-//   A = L U,  L = unit block lower bidiagonal with L(i+1,i) = L_i,
+//   A = L U,  L = unit block lower bidiagonal with L(i+1,i) = lower[i] D_i^{-1},
 //             U = block upper bidiagonal with U(i,i) = D_i, U(i,i+1) = upper[i]
 //
 //   D_0     = diag[0]
-//   L_i     = lower[i] D_i^{-1}
-//   D_{i+1} = diag[i+1] - L_i upper[i]                       i = 0 .. n-2
+//   W_i     = D_i^{-1} upper[i]
+//   D_{i+1} = diag[i+1] - lower[i] W_i                       i = 0 .. n-2
 //
-//   forward  (L y = b):  y_0 = b_0,            y_{i+1} = b_{i+1} - L_i y_i
-//   backward (U x = y):  x_{n-1} = D_{n-1}^{-1} y_{n-1},
-//                        x_i     = D_i^{-1} y_i - W_i x_{i+1},  W_i = D_i^{-1} upper[i]
+// B = 3 (truss lines): the multipliers lower[i] D_i^{-1} are never formed (that would be a third
+// B x B x B product per block); the forward sweep applies D_i^{-1} and lower[i] one after the other
+// instead, and stores z_i = D_i^{-1} y_i in place of y_i, so that the backward sweep is one
+// matrix-vector product:
+//
+//   forward:   y_0 = b_0;   z_i = D_i^{-1} y_i,   y_{i+1} = b_{i+1} - lower[i] z_i   i = 0 .. n-2
+//              (blocks 0..n-2 of b end up holding z_i, the last block holds y_{n-1})
+//   backward:  x_{n-1} = D_{n-1}^{-1} y_{n-1},   x_i = z_i - W_i x_{i+1}             i = n-2 .. 0
+//
+// (y is the solution of L y = b, and x_i = D_i^{-1} (y_i - upper[i] x_{i+1}) = z_i - W_i x_{i+1}.)
+// Other B (B = 6 frame lines) keep L_i = lower[i] D_i^{-1}, y_{i+1} = b_{i+1} - L_i y_i and
+// x_i = D_i^{-1} y_i - W_i x_{i+1}: there the saved 6x6x6 product did not pay against the longer
+// dependency chain of the forward sweep (docs/performance.md §11), and frame lines stay bit-identical.
 //
 // D_i is the Schur complement of the leading i block rows onto block row i, so the last pivot is
 //   D_{n-1} = S = A_nn - A_nI A_II^{-1} A_In       (I = all blocks but the last)
-// and after the forward sweep the last block of y is the condensed right-hand side
+// and after the forward sweep the last block of b is the condensed right-hand side
 //   y_{n-1} = g = b_n - A_nI A_II^{-1} b_I.
 // That is exactly what static condensation of a line onto its top (fairlead) node needs: the coupled
-// system solves S x_n = g (plus vessel terms) and BackSubstituteFromLast recovers the line's interior.
+// system solves S x_n = g (plus vessel terms) and BackSubstituteFromLast recovers the line's interior
+// from what the forward sweep left in blocks 0..n-2.
 //
 // Block LDL^T for symmetric A (uses diag and lower only; upper is never read):
-//   A = L D L^T with the same L_i = lower[i] D_i^{-1} and D_{i+1} = diag[i+1] - L_i lower[i]^T,
+//   A = L D L^T with L_i = lower[i] D_i^{-1} and D_{i+1} = diag[i+1] - L_i lower[i]^T,
+//   forward:  y_0 = b_0,  y_{i+1} = b_{i+1} - L_i y_i
 //   backward: x_i = D_i^{-1} y_i - L_i^T x_{i+1}   (D_i^{-1} lower[i]^T = L_i^T because D_i = D_i^T).
-// It forms two B x B products per block where LU forms three, and stores two blocks instead of three.
+// It forms two B x B products per block, like the LU above. Every pivot (and LastPivot, which
+// condensation hands to a symmetric coupled solver) is made exactly symmetric: for B = 3 only the upper
+// triangle of the symmetric L_i lower[i]^T is computed and mirrored, otherwise D_{i+1} is replaced by
+// (D_{i+1} + D_{i+1}^T)/2.
+//
+// For B = 3 the pivot inverse, the elimination step and both sweeps are written out
+// (block_tridiagonal_detail::LuStep3 / LdltStep3 and the if constexpr branches below): the loops are
+// latency-bound, so the step multiplies by adj(D_i) before the division 1/det(D_i) is ready, and the
+// sweeps keep the running block in registers with short addition chains (docs/performance.md §11).
 //
 // Why no pivoting: in dynamics the mass/(beta dt^2) term makes A block diagonally dominant, for which
 // block elimination without pivoting is stable (Golub & Van Loan Thm 4.5.2 / Higham §13.1); SPD
@@ -37,9 +57,10 @@
 // that is detected (see min_pivot_rcond) and reported as a result, never an exception, so the Newton
 // driver can regularise or cut the load step.
 //
-// Pivot blocks are stored inverted so that Solve is only fixed-size matrix-vector products. For
-// B <= 4 Eigen's inverse() is closed-form cofactors; for B = 6 it is a fixed-size partial-pivoting LU.
-// Nothing allocates after Reserve (or after the first Factorize of a given size).
+// Pivot blocks are stored inverted so that Solve is only fixed-size matrix-vector products. For B = 3
+// the inverse is the adjugate over the determinant (block_tridiagonal_detail::InvertPivot3); for other
+// B it is Eigen's inverse() (closed-form cofactors for B <= 4, a fixed-size partial-pivoting LU for
+// B = 6). Nothing allocates after Reserve (or after the first Factorize of a given size).
 #include <Eigen/Core>
 #include <Eigen/Dense>
 
@@ -104,17 +125,121 @@ struct BlockTridiagonalParams {
 
 namespace block_tridiagonal_detail {
 
+// max(a, b) that returns NaN when either argument is NaN (std::max drops a NaN in its second
+// argument), so a NaN column sum always makes the norm, and therefore the acceptance test, fail.
+inline double MaxPropagatingNan(double a, double b) { return (a < b || std::isnan(b)) ? b : a; }
+
+// B = 3: D^{-1} = adj(D) / det(D), adj(D)(i,j) = C_ji with the cofactors C_ij = (-1)^{i+j} M_ij,
+// det(D) = sum_j d_0j C_0j (expansion along row 0). Returns det; adj receives adj(D).
+inline double Adjugate3(const Eigen::Matrix<double, 3, 3>& d, Eigen::Matrix<double, 3, 3>& adj) {
+  const double a00 = d(0, 0), a01 = d(0, 1), a02 = d(0, 2);
+  const double a10 = d(1, 0), a11 = d(1, 1), a12 = d(1, 2);
+  const double a20 = d(2, 0), a21 = d(2, 1), a22 = d(2, 2);
+  adj(0, 0) = a11 * a22 - a12 * a21;  // C_00
+  adj(1, 0) = a12 * a20 - a10 * a22;  // C_01
+  adj(2, 0) = a10 * a21 - a11 * a20;  // C_02
+  adj(0, 1) = a02 * a21 - a01 * a22;  // C_10
+  adj(1, 1) = a00 * a22 - a02 * a20;  // C_11
+  adj(2, 1) = a01 * a20 - a00 * a21;  // C_12
+  adj(0, 2) = a01 * a12 - a02 * a11;  // C_20
+  adj(1, 2) = a02 * a10 - a00 * a12;  // C_21
+  adj(2, 2) = a00 * a11 - a01 * a10;  // C_22
+  return a00 * adj(0, 0) + a01 * adj(1, 0) + a02 * adj(2, 0);
+}
+
+// Acceptance of a B = 3 pivot D from adj(D) and r = 1/det(D), the same test as the generic
+// InvertPivot: ||D||_1 = max_j sum_i |d_ij| and ||D^{-1}||_1 = |r| ||adj(D)||_1 both finite and
+// rcond = 1 / (||D||_1 ||D^{-1}||_1) >= min_rcond (NaN fails). det = 0 gives r = inf and an infinite
+// (or NaN) ||D^{-1}||_1, so a singular pivot is rejected even with min_rcond = 0; a NaN entry anywhere
+// in D makes det, r and ||D^{-1}||_1 NaN.
+inline bool AcceptPivot3(const Eigen::Matrix<double, 3, 3>& d, const Eigen::Matrix<double, 3, 3>& adj,
+                         double r, double min_rcond) {
+  auto col_sum = [](const Eigen::Matrix<double, 3, 3>& m, int j) {
+    return std::abs(m(0, j)) + std::abs(m(1, j)) + std::abs(m(2, j));
+  };
+  const double norm_d = MaxPropagatingNan(MaxPropagatingNan(col_sum(d, 0), col_sum(d, 1)), col_sum(d, 2));
+  const double norm_adj =
+      MaxPropagatingNan(MaxPropagatingNan(col_sum(adj, 0), col_sum(adj, 1)), col_sum(adj, 2));
+  const double norm_d_inv = norm_adj * std::abs(r);
+  const double rcond = 1.0 / (norm_d * norm_d_inv);
+  return std::isfinite(norm_d) && std::isfinite(norm_d_inv) && rcond >= min_rcond;
+}
+
+// B = 3 InvertPivot: d_inv = adj(D) r with one division, r = 1/det(D).
+inline bool InvertPivot3(const Eigen::Matrix<double, 3, 3>& d, double min_rcond,
+                         Eigen::Matrix<double, 3, 3>& d_inv) {
+  Eigen::Matrix<double, 3, 3> adj;
+  const double r = 1.0 / Adjugate3(d, adj);
+  d_inv = adj * r;
+  return AcceptPivot3(d, adj, r, min_rcond);
+}
+
+// One B = 3 LU elimination step (D_i -> D_i^{-1}, W_i, D_{i+1}; equations at the top of the file),
+// arranged so that the dependency chain D_i -> D_{i+1} does not wait for the division:
+//   P = adj(D_i) upper[i],  M = lower[i] P          (independent of r = 1/det(D_i))
+//   D_i^{-1} = adj(D_i) r,  W_i = P r,  D_{i+1} = diag[i+1] - M r
+// (M r = lower[i] D_i^{-1} upper[i]; the same products as lower[i] (D_i^{-1} upper[i]) in another
+// association, so the same rounding-error bound. M ~ |entry|^4 is formed unscaled: fine for entries
+// below ~1e75, and a tangent's entries are stiffnesses and masses/(beta dt^2) far below that.)
+// Returns the acceptance of D_i; d_next is written only when D_i is accepted.
+inline bool LuStep3(const Eigen::Matrix<double, 3, 3>& d, const Eigen::Matrix<double, 3, 3>& lower,
+                    const Eigen::Matrix<double, 3, 3>& upper, const Eigen::Matrix<double, 3, 3>& diag_next,
+                    double min_rcond, Eigen::Matrix<double, 3, 3>& d_inv, Eigen::Matrix<double, 3, 3>& w,
+                    Eigen::Matrix<double, 3, 3>& d_next) {
+  Eigen::Matrix<double, 3, 3> adj, p, m;
+  const double r = 1.0 / Adjugate3(d, adj);
+  p.noalias() = adj * upper;
+  m.noalias() = lower * p;
+  d_inv = adj * r;
+  w = p * r;
+  const bool ok = AcceptPivot3(d, adj, r, min_rcond);
+  if (ok) d_next = diag_next - m * r;
+  return ok;
+}
+
+// One B = 3 LDL^T elimination step, arranged like LuStep3 (r = 1/det(D_i)):
+//   Q = lower[i] adj(D_i),  M = Q lower[i]^T (symmetric: upper triangle computed and mirrored),
+//   D_i^{-1} = adj(D_i) r,  L_i = Q r,  D_{i+1} = sym(diag[i+1]) - M r,  sym(G) = (G + G^T)/2.
+// Returns the acceptance of D_i; d_next is written only when D_i is accepted.
+inline bool LdltStep3(const Eigen::Matrix<double, 3, 3>& d, const Eigen::Matrix<double, 3, 3>& lower,
+                      const Eigen::Matrix<double, 3, 3>& diag_next, double min_rcond,
+                      Eigen::Matrix<double, 3, 3>& d_inv, Eigen::Matrix<double, 3, 3>& l,
+                      Eigen::Matrix<double, 3, 3>& d_next) {
+  Eigen::Matrix<double, 3, 3> adj, q;
+  const double r = 1.0 / Adjugate3(d, adj);
+  q.noalias() = lower * adj;
+  double m[3][3];
+  for (int c = 0; c < 3; ++c)
+    for (int rr = 0; rr <= c; ++rr) m[rr][c] = q(rr, 0) * lower(c, 0) + q(rr, 1) * lower(c, 1) + q(rr, 2) * lower(c, 2);
+  d_inv = adj * r;
+  l = q * r;
+  const bool ok = AcceptPivot3(d, adj, r, min_rcond);
+  if (ok) {
+    for (int c = 0; c < 3; ++c) {
+      for (int rr = 0; rr <= c; ++rr) {
+        const double g = rr == c ? diag_next(rr, rr) : 0.5 * (diag_next(rr, c) + diag_next(c, rr));
+        d_next(rr, c) = d_next(c, rr) = g - m[rr][c] * r;
+      }
+    }
+  }
+  return ok;
+}
+
 // Inverts pivot D into d_inv and reports whether D is acceptable (finite, rcond >= min_rcond).
 // The rcond is exact in the 1-norm because the inverse is formed anyway; written as !(x >= t) so
 // that NaN fails.
 template <int B>
 bool InvertPivot(const Eigen::Matrix<double, B, B>& d, double min_rcond,
                  Eigen::Matrix<double, B, B>& d_inv) {
-  d_inv = d.inverse();
-  const double norm_d = d.cwiseAbs().colwise().sum().maxCoeff();
-  const double norm_d_inv = d_inv.cwiseAbs().colwise().sum().maxCoeff();
-  const double rcond = 1.0 / (norm_d * norm_d_inv);
-  return std::isfinite(norm_d) && std::isfinite(norm_d_inv) && rcond >= min_rcond;
+  if constexpr (B == 3) {
+    return InvertPivot3(d, min_rcond, d_inv);
+  } else {
+    d_inv = d.inverse();
+    const double norm_d = d.cwiseAbs().colwise().sum().maxCoeff();
+    const double norm_d_inv = d_inv.cwiseAbs().colwise().sum().maxCoeff();
+    const double rcond = 1.0 / (norm_d * norm_d_inv);
+    return std::isfinite(norm_d) && std::isfinite(norm_d_inv) && rcond >= min_rcond;
+  }
 }
 
 }  // namespace block_tridiagonal_detail
@@ -133,7 +258,7 @@ class BlockTridiagonalLu {
   // Allocates for systems of up to num_blocks block rows.
   void Reserve(int num_blocks) {
     d_inv_.reserve(num_blocks);
-    l_.reserve(num_blocks);
+    lower_.reserve(num_blocks);
     w_.reserve(num_blocks);
   }
 
@@ -148,21 +273,36 @@ class BlockTridiagonalLu {
                "n=" << n << " lower=" << a.lower.size() << " upper=" << a.upper.size());
     // resize() within the reserved capacity does not allocate.
     d_inv_.resize(n);
-    l_.resize(n - 1);
+    lower_.resize(n - 1);
     w_.resize(n - 1);
     n_ = n;
     failed_block_ = -1;
 
-    last_pivot_ = a.diag[0];
-    for (int i = 0; i + 1 < n; ++i) {
-      if (!block_tridiagonal_detail::InvertPivot<B>(last_pivot_, params_.min_pivot_rcond, d_inv_[i])) {
-        failed_block_ = i;
-        return false;
+    if constexpr (B == 3) {
+      // The running pivot is a local so that it can stay in registers from step to step.
+      Block pivot = a.diag[0];
+      for (int i = 0; i + 1 < n; ++i) {
+        lower_[i] = a.lower[i];  // a copy: the factorisation stays valid if A is reassembled
+        if (!block_tridiagonal_detail::LuStep3(pivot, a.lower[i], a.upper[i], a.diag[i + 1],
+                                               params_.min_pivot_rcond, d_inv_[i], w_[i], pivot)) {
+          last_pivot_ = pivot;
+          failed_block_ = i;
+          return false;
+        }
       }
-      l_[i].noalias() = a.lower[i] * d_inv_[i];
-      w_[i].noalias() = d_inv_[i] * a.upper[i];
-      last_pivot_ = a.diag[i + 1];
-      last_pivot_.noalias() -= a.lower[i] * w_[i];
+      last_pivot_ = pivot;
+    } else {
+      last_pivot_ = a.diag[0];
+      for (int i = 0; i + 1 < n; ++i) {
+        if (!block_tridiagonal_detail::InvertPivot<B>(last_pivot_, params_.min_pivot_rcond, d_inv_[i])) {
+          failed_block_ = i;
+          return false;
+        }
+        lower_[i].noalias() = a.lower[i] * d_inv_[i];  // L_i: the B != 3 scheme stores it
+        w_[i].noalias() = d_inv_[i] * a.upper[i];
+        last_pivot_ = a.diag[i + 1];
+        last_pivot_.noalias() -= a.lower[i] * w_[i];
+      }
     }
     if (!block_tridiagonal_detail::InvertPivot<B>(last_pivot_, params_.min_pivot_rcond,
                                                   d_inv_[n - 1])) {
@@ -181,14 +321,40 @@ class BlockTridiagonalLu {
   // D_{n-1} = A_nn - A_nI A_II^{-1} A_In.
   const Block& LastPivot() const { return last_pivot_; }
 
-  // L y = b in place; afterwards the last block holds g = b_n - A_nI A_II^{-1} b_I.
+  // Forward sweep in place: afterwards the last block holds g = y_{n-1} = b_n - A_nI A_II^{-1} b_I,
+  // and blocks 0..n-2 hold z_i = D_i^{-1} y_i for B = 3, y_i otherwise (input of
+  // BackSubstituteFromLast only).
   void ForwardSubstitute(double* b) const {
-    for (int i = 0; i + 1 < n_; ++i) {
-      Eigen::Map<Vec>(b + B * (i + 1)).noalias() -= l_[i] * Eigen::Map<const Vec>(b + B * i);
+    if constexpr (B == 3) {
+      // Written out so that y stays in registers between blocks; the sums are associated as
+      // (b - l0 z0) - (l1 z1 + l2 z2) to shorten the dependency chain from block to block.
+      double y0 = b[0], y1 = b[1], y2 = b[2];
+      for (int i = 0; i + 1 < n_; ++i) {
+        const double* d = d_inv_[i].data();  // column-major: D^{-1}(r,c) = d[r + 3c]
+        const double* l = lower_[i].data();
+        double* bi = b + 3 * i;
+        const double z0 = d[0] * y0 + d[3] * y1 + d[6] * y2;
+        const double z1 = d[1] * y0 + d[4] * y1 + d[7] * y2;
+        const double z2 = d[2] * y0 + d[5] * y1 + d[8] * y2;
+        bi[0] = z0;
+        bi[1] = z1;
+        bi[2] = z2;
+        y0 = (bi[3] - l[0] * z0) - (l[3] * z1 + l[6] * z2);
+        y1 = (bi[4] - l[1] * z0) - (l[4] * z1 + l[7] * z2);
+        y2 = (bi[5] - l[2] * z0) - (l[5] * z1 + l[8] * z2);
+      }
+      double* last = b + 3 * (n_ - 1);
+      last[0] = y0;
+      last[1] = y1;
+      last[2] = y2;
+    } else {
+      for (int i = 0; i + 1 < n_; ++i) {  // y_{i+1} = b_{i+1} - L_i y_i
+        Eigen::Map<Vec>(b + B * (i + 1)).noalias() -= lower_[i] * Eigen::Map<const Vec>(b + B * i);
+      }
     }
   }
 
-  // U x = y in place (y from ForwardSubstitute); solves the last block with D_{n-1}^{-1} first.
+  // Backward sweep in place (b from ForwardSubstitute); solves the last block with D_{n-1}^{-1} first.
   void BackSubstitute(double* b) const {
     Eigen::Map<Vec> last(b + B * (n_ - 1));
     const Vec x_last = d_inv_[n_ - 1] * last;
@@ -196,13 +362,30 @@ class BlockTridiagonalLu {
     BackSubstituteFromLast(b);
   }
 
-  // U x = y in place for blocks 0..n-2, when the last block of b already holds x_{n-1} (e.g. the top
-  // node's solution from the coupled, condensed system).
+  // x_i = z_i - W_i x_{i+1} (B = 3) or D_i^{-1} y_i - W_i x_{i+1} in place for blocks 0..n-2, when the
+  // last block of b already holds x_{n-1} (e.g. the top node's solution from the coupled, condensed
+  // system) and blocks 0..n-2 hold what ForwardSubstitute left there.
   void BackSubstituteFromLast(double* b) const {
-    for (int i = n_ - 2; i >= 0; --i) {
-      Eigen::Map<Vec> bi(b + B * i);
-      const Vec z = d_inv_[i] * bi;
-      bi.noalias() = z - w_[i] * Eigen::Map<const Vec>(b + B * (i + 1));
+    if constexpr (B == 3) {
+      // As in ForwardSubstitute: x in registers, (z - w0 x0) - (w1 x1 + w2 x2).
+      const double* last = b + 3 * (n_ - 1);
+      double x0 = last[0], x1 = last[1], x2 = last[2];
+      for (int i = n_ - 2; i >= 0; --i) {
+        const double* w = w_[i].data();
+        double* bi = b + 3 * i;
+        const double n0 = (bi[0] - w[0] * x0) - (w[3] * x1 + w[6] * x2);
+        const double n1 = (bi[1] - w[1] * x0) - (w[4] * x1 + w[7] * x2);
+        const double n2 = (bi[2] - w[2] * x0) - (w[5] * x1 + w[8] * x2);
+        x0 = bi[0] = n0;
+        x1 = bi[1] = n1;
+        x2 = bi[2] = n2;
+      }
+    } else {
+      for (int i = n_ - 2; i >= 0; --i) {  // x_i = D_i^{-1} y_i - W_i x_{i+1}
+        Eigen::Map<Vec> bi(b + B * i);
+        const Vec z = d_inv_[i] * bi;
+        bi.noalias() = z - w_[i] * Eigen::Map<const Vec>(b + B * (i + 1));
+      }
     }
   }
 
@@ -214,7 +397,7 @@ class BlockTridiagonalLu {
   int n_ = 0;
   int failed_block_ = -1;
   std::vector<Block> d_inv_;  // D_i^{-1}, i in [0, n)
-  std::vector<Block> l_;      // L_i = lower[i] D_i^{-1}
+  std::vector<Block> lower_;  // B = 3: a copy of A(i+1, i); B != 3: L_i = lower[i] D_i^{-1}
   std::vector<Block> w_;      // W_i = D_i^{-1} upper[i]
   Block last_pivot_ = Block::Zero();
 };
@@ -245,18 +428,31 @@ class BlockTridiagonalLdlt {
     n_ = n;
     failed_block_ = -1;
 
-    last_pivot_ = a.diag[0];
-    for (int i = 0; i + 1 < n; ++i) {
-      if (!block_tridiagonal_detail::InvertPivot<B>(last_pivot_, params_.min_pivot_rcond, d_inv_[i])) {
-        failed_block_ = i;
-        return false;
+    if constexpr (B == 3) {
+      Block pivot = a.diag[0];  // a local, as in BlockTridiagonalLu::Factorize
+      for (int i = 0; i + 1 < n; ++i) {
+        if (!block_tridiagonal_detail::LdltStep3(pivot, a.lower[i], a.diag[i + 1], params_.min_pivot_rcond,
+                                                 d_inv_[i], l_[i], pivot)) {
+          last_pivot_ = pivot;
+          failed_block_ = i;
+          return false;
+        }
       }
-      l_[i].noalias() = a.lower[i] * d_inv_[i];
-      last_pivot_ = a.diag[i + 1];
-      last_pivot_.noalias() -= l_[i] * a.lower[i].transpose();
-      // Rounding makes L_i lower[i]^T slightly unsymmetric; re-symmetrise so every pivot (and
-      // LastPivot, which condensation hands to a symmetric coupled solver) stays exactly symmetric.
-      last_pivot_ = 0.5 * (last_pivot_ + last_pivot_.transpose()).eval();
+      last_pivot_ = pivot;
+    } else {
+      last_pivot_ = a.diag[0];
+      for (int i = 0; i + 1 < n; ++i) {
+        if (!block_tridiagonal_detail::InvertPivot<B>(last_pivot_, params_.min_pivot_rcond, d_inv_[i])) {
+          failed_block_ = i;
+          return false;
+        }
+        l_[i].noalias() = a.lower[i] * d_inv_[i];
+        last_pivot_ = a.diag[i + 1];
+        last_pivot_.noalias() -= l_[i] * a.lower[i].transpose();
+        // Rounding makes L_i lower[i]^T slightly unsymmetric; re-symmetrise so every pivot (and
+        // LastPivot, which condensation hands to a symmetric coupled solver) stays exactly symmetric.
+        last_pivot_ = 0.5 * (last_pivot_ + last_pivot_.transpose()).eval();
+      }
     }
     if (!block_tridiagonal_detail::InvertPivot<B>(last_pivot_, params_.min_pivot_rcond,
                                                   d_inv_[n - 1])) {
@@ -273,9 +469,25 @@ class BlockTridiagonalLdlt {
 
   const Block& LastPivot() const { return last_pivot_; }
 
+  // L y = b in place; afterwards the last block holds g = b_n - A_nI A_II^{-1} b_I.
   void ForwardSubstitute(double* b) const {
-    for (int i = 0; i + 1 < n_; ++i) {
-      Eigen::Map<Vec>(b + B * (i + 1)).noalias() -= l_[i] * Eigen::Map<const Vec>(b + B * i);
+    if constexpr (B == 3) {
+      // y in registers, (b - l0 y0) - (l1 y1 + l2 y2), as in BlockTridiagonalLu::ForwardSubstitute.
+      double y0 = b[0], y1 = b[1], y2 = b[2];
+      for (int i = 0; i + 1 < n_; ++i) {
+        const double* l = l_[i].data();  // column-major: L_i(r,c) = l[r + 3c]
+        double* bn = b + 3 * (i + 1);
+        const double n0 = (bn[0] - l[0] * y0) - (l[3] * y1 + l[6] * y2);
+        const double n1 = (bn[1] - l[1] * y0) - (l[4] * y1 + l[7] * y2);
+        const double n2 = (bn[2] - l[2] * y0) - (l[5] * y1 + l[8] * y2);
+        y0 = bn[0] = n0;
+        y1 = bn[1] = n1;
+        y2 = bn[2] = n2;
+      }
+    } else {
+      for (int i = 0; i + 1 < n_; ++i) {
+        Eigen::Map<Vec>(b + B * (i + 1)).noalias() -= l_[i] * Eigen::Map<const Vec>(b + B * i);
+      }
     }
   }
 
@@ -286,11 +498,34 @@ class BlockTridiagonalLdlt {
     BackSubstituteFromLast(b);
   }
 
+  // D x = y - L^T x_{next} in place for blocks 0..n-2, the last block already holding x_{n-1}.
   void BackSubstituteFromLast(double* b) const {
-    for (int i = n_ - 2; i >= 0; --i) {
-      Eigen::Map<Vec> bi(b + B * i);
-      const Vec z = d_inv_[i] * bi;
-      bi.noalias() = z - l_[i].transpose() * Eigen::Map<const Vec>(b + B * (i + 1));
+    if constexpr (B == 3) {
+      // x in registers; D_i^{-1} y_i does not depend on x_{i+1}, so only L_i^T x_{i+1} is on the
+      // chain from block to block: x_i = z - (l0 x0 + l1 x1 + l2 x2), l_k = row k of L_i.
+      const double* last = b + 3 * (n_ - 1);
+      double x0 = last[0], x1 = last[1], x2 = last[2];
+      for (int i = n_ - 2; i >= 0; --i) {
+        const double* d = d_inv_[i].data();
+        const double* l = l_[i].data();  // L_i^T(r,c) = L_i(c,r) = l[c + 3r]
+        double* bi = b + 3 * i;
+        const double y0 = bi[0], y1 = bi[1], y2 = bi[2];
+        const double z0 = d[0] * y0 + d[3] * y1 + d[6] * y2;
+        const double z1 = d[1] * y0 + d[4] * y1 + d[7] * y2;
+        const double z2 = d[2] * y0 + d[5] * y1 + d[8] * y2;
+        const double n0 = z0 - (l[0] * x0 + l[1] * x1 + l[2] * x2);
+        const double n1 = z1 - (l[3] * x0 + l[4] * x1 + l[5] * x2);
+        const double n2 = z2 - (l[6] * x0 + l[7] * x1 + l[8] * x2);
+        x0 = bi[0] = n0;
+        x1 = bi[1] = n1;
+        x2 = bi[2] = n2;
+      }
+    } else {
+      for (int i = n_ - 2; i >= 0; --i) {
+        Eigen::Map<Vec> bi(b + B * i);
+        const Vec z = d_inv_[i] * bi;
+        bi.noalias() = z - l_[i].transpose() * Eigen::Map<const Vec>(b + B * (i + 1));
+      }
     }
   }
 
