@@ -600,5 +600,47 @@ TEST(NewtonConvergenceTest, ContractionEstimateFindsTheTightRootInFewerIteration
   }
 }
 
+// The extrapolating Newton predictor (analysis.newton.predictor) changes where Newton starts, not
+// where it ends: the same 200 steps as above with the contraction-estimate test, in weak and condensed
+// strong coupling, stay within the Newton tolerance's reach of the tightly converged run with both
+// predictors. (The iteration counts are printed, not asserted: at this coarse 0.05 s step the linear
+// extrapolation saved iterations in StC-condensed, 405 against 424, and cost some in WkC, 911
+// against 900.)
+TEST(NewtonPredictor, ExtrapolatedStartFindsTheTightRoot) {
+  for (CouplingKind kind : {CouplingKind::kWkc, CouplingKind::kStcCondensed}) {
+    SerialRunner serial;
+    Scenario tight = WaveCase(kind, 0.05);
+    tight.analysis.newton.displacement_tolerance_m = 1e-10;
+    tight.analysis.newton.residual_tolerance = 1e-9;
+    Scenario constant = WaveCase(kind, 0.05);
+    constant.analysis.newton.convergence_test = NewtonConvergenceTest::kContractionEstimate;
+    Scenario linear = constant;
+    linear.analysis.newton.predictor = NewtonPredictor::kLinearAcceleration;
+    FloatingSystem t(tight, &serial), a(constant, &serial), b(linear, &serial);
+    for (FloatingSystem* f : {&t, &a, &b}) {
+      ASSERT_TRUE(f->SolveStatics().converged);
+      f->StartDynamics();
+    }
+    double worst[2] = {0.0, 0.0};
+    long iterations[2] = {0, 0};
+    for (int n = 0; n < 200; ++n) {
+      ASSERT_TRUE(t.Step(0.05).ok) << "step " << n;
+      int k = 0;
+      for (FloatingSystem* f : {&a, &b}) {
+        const CoupledStepReport r = f->Step(0.05);
+        ASSERT_TRUE(r.ok) << "step " << n;
+        iterations[k] += r.newton_iterations;
+        worst[k] = std::max(worst[k], (f->hull_state().position - t.hull_state().position).cwiseAbs().maxCoeff());
+        ++k;
+      }
+    }
+    std::printf("coupling %d vs tight: constant acceleration %.3e m (%ld iterations), linear "
+                "acceleration %.3e m (%ld iterations)\n", static_cast<int>(kind), worst[0], iterations[0],
+                worst[1], iterations[1]);
+    constexpr double kSameRoot_m = 1e-5;  // 10x the increment tolerance, as above
+    for (int k = 0; k < 2; ++k) EXPECT_LE(worst[k], kSameRoot_m) << static_cast<int>(kind) << " predictor " << k;
+  }
+}
+
 }  // namespace
 }  // namespace fps::engine

@@ -601,5 +601,218 @@ TYPED_TEST(NewmarkFamilyTest, StepThatCannotConvergeIsCutOrFailsCleanly) {
               leaves * one.displacement_tolerance + std::abs(d_fine - d_half));
 }
 
+// --- The Newton predictor (NewtonSettings::predictor) ---------------------------------------------
+
+// Records the state each step's Newton iteration starts from: the d of the first Evaluate after
+// PrepareStep (an observation of the driver from outside, through the system seam).
+class PredictionRecorder : public SdofOscillator {
+ public:
+  using SdofOscillator::SdofOscillator;
+  void PrepareStep(double t_new, const double* d_last, const double* v_last) override {
+    SdofOscillator::PrepareStep(t_new, d_last, v_last);
+    fresh_ = true;
+  }
+  bool Evaluate(const double* d, const double* v, const double* abar, double* inertia, double* force,
+                const TangentWeights* w) override {
+    if (fresh_) predicted_ = d[0];
+    fresh_ = false;
+    if (fail_next_) {
+      fail_next_ = false;
+      return false;
+    }
+    return SdofOscillator::Evaluate(d, v, abar, inertia, force, w);
+  }
+  double predicted() const { return predicted_; }
+  // The next Evaluate reports a failed factorisation (a failed step, for the fall-back tests).
+  void FailNextEvaluate() { fail_next_ = true; }
+
+ private:
+  bool fresh_ = false, fail_next_ = false;
+  double predicted_ = 0.0;
+};
+
+using Predictor = NewtonSettings::Predictor;
+constexpr Predictor kPredictors[] = {Predictor::kConstantAcceleration, Predictor::kLinearAcceleration,
+                                     Predictor::kQuadraticAcceleration};
+const char* PredictorName(Predictor p) {
+  return p == Predictor::kConstantAcceleration ? "constant" : p == Predictor::kLinearAcceleration ? "linear" : "quadratic";
+}
+
+// The damped, forced linear oscillator of (2b): a smooth exact solution.
+SdofParams ForcedDamped() {
+  SdofParams p = Oscillator();
+  const double w = p.natural_frequency_rad_s();
+  p.damping_N_s_m = 2.0 * 0.05 * std::sqrt(p.stiffness_N_m * p.mass_kg);
+  p.force_amplitude_N = 2.0e5;
+  p.force_frequency_rad_s = 0.6 * w;
+  return p;
+}
+
+// Predictor error order: the converged d_{n+1} - d* = beta dt^2 (a_{n+1} - a*), with a_{n+1} - a* the
+// first, second or third difference of the smooth sequence a_n, O(dt), O(dt^2), O(dt^3): orders 3, 4,
+// 5 of max |d* - d_{n+1}| over t in [T, 2T] (late enough for the spurious root, |lambda| <= 0.5, to
+// have decayed by 0.5^20 even at the coarsest step) for dt = T/20 ... T/160, fully converged Newton.
+// The fitted slope over three halvings from W = 0.31: the next term of the difference is O(W^2)
+// relative to the leading one (central differences of a smooth sequence), a few per cent of it at
+// the coarsest step, which moves the slope by ~0.03 (measured 0.015-0.025 for every scheme); 0.1
+// is well below the whole order that a wrong history (or a lost term) would cost.
+constexpr double kPredictorOrderTolerance = 0.1;
+// The converged trajectories of the three predictors on the linear oscillator: Newton's one
+// correction lands on the same root to round-off (1e-16 relative on ~1 m, over <= 320 steps).
+constexpr double kSameRootRoundoff_m = 1e-12;
+
+TYPED_TEST(NewmarkFamilyTest, PredictorErrorHasOrderThreeFourFive) {
+  const NewmarkParams scheme = TypeParam::Params();
+  const SdofParams p = ForcedDamped();
+  const double T = 2.0 * kPi / p.natural_frequency_rad_s();
+  constexpr int kBaseSteps = 20;  // per period
+  double order[3];
+  std::vector<std::vector<double>> converged(3);
+  for (int k = 0; k < 3; ++k) {
+    std::vector<double> log_dt, log_err;
+    NewtonSettings newton = ToRoundoff(false);
+    newton.predictor = kPredictors[k];
+    for (int level = 0; level < 4; ++level) {
+      const int per_period = kBaseSteps << level;
+      const double dt = T / per_period;
+      PredictionRecorder sys(p);
+      NewmarkIntegrator integ;
+      ASSERT_TRUE(integ.Initialize(&sys, scheme, newton, Eigen::VectorXd::Constant(1, 0.2),
+                                   Eigen::VectorXd::Zero(1), 0.0));
+      double err = 0.0;
+      for (int n = 0; n < 2 * per_period; ++n) {
+        ASSERT_TRUE(integ.Step(dt).ok()) << "step " << n;
+        if (n + 1 >= per_period) err = std::max(err, std::abs(sys.predicted() - integ.d()(0)));
+        if (level == 3) converged[k].push_back(integ.d()(0));
+      }
+      EXPECT_EQ(integ.predictor_order(), k);
+      log_dt.push_back(std::log(dt));
+      log_err.push_back(std::log(err));
+      std::printf("%-20s predictor %-9s dt = T/%-3d max |d* - d| = %.3e m\n", TypeParam::kName,
+                  PredictorName(kPredictors[k]), per_period, err);
+    }
+    order[k] = FitSlope(log_dt, log_err);
+  }
+  std::printf("%-20s predictor error orders: constant %.3f, linear %.3f, quadratic %.3f\n",
+              TypeParam::kName, order[0], order[1], order[2]);
+  for (int k = 0; k < 3; ++k) EXPECT_NEAR(order[k], 3.0 + k, kPredictorOrderTolerance) << k;
+  double diff = 0.0;
+  for (int k = 1; k < 3; ++k)
+    for (size_t n = 0; n < converged[0].size(); ++n)
+      diff = std::max(diff, std::abs(converged[k][n] - converged[0][n]));
+  std::printf("%-20s fully converged trajectories, max |d - d_constant| = %.2e m\n", TypeParam::kName, diff);
+  EXPECT_LE(diff, kSameRootRoundoff_m);
+}
+
+// With the engineering tolerances (1e-6 m, contraction-estimate test, as the case study) on the
+// forced, damped hardening spring at 0.01 s, the extrapolating predictors start closer to the root, so
+// the steps take no more Newton corrections in all than from constant acceleration, and every
+// trajectory stays within the Newton tolerance's share of the time step's own error of the
+// constant-acceleration one (as (3d): kNewtonShareOfStepError, against the same run at dt/2).
+TYPED_TEST(NewmarkFamilyTest, ExtrapolatingPredictorsConvergeToTheSameTrajectory) {
+  const NewmarkParams scheme = TypeParam::Params();
+  SdofParams p = Hardening();
+  const double w = p.natural_frequency_rad_s();
+  p.damping_N_s_m = 2.0 * 0.05 * std::sqrt(p.stiffness_N_m * p.mass_kg);
+  p.force_amplitude_N = 2.0e5;
+  p.force_frequency_rad_s = 0.6 * w;
+  constexpr double kDt = 0.01;
+  constexpr int kSteps = 400;
+  constexpr double kNewtonShareOfStepError = 0.05;  // as in (3d)
+  const Eigen::VectorXd d0 = Eigen::VectorXd::Constant(1, 0.5), v0 = Eigen::VectorXd::Zero(1);
+  for (bool keep : {false, true}) {
+    NewtonSettings base;
+    base.convergence_test = NewtonSettings::ConvergenceTest::kContractionEstimate;
+    base.reuse_contraction = 0.1;
+    base.keep_tangent = keep;
+    SdofOscillator s[3] = {SdofOscillator(p), SdofOscillator(p), SdofOscillator(p)};
+    SdofOscillator sh(p);
+    NewmarkIntegrator integ[3], half;
+    for (int k = 0; k < 3; ++k) {
+      NewtonSettings nk = base;
+      nk.predictor = kPredictors[k];
+      ASSERT_TRUE(integ[k].Initialize(&s[k], scheme, nk, d0, v0, 0.0));
+    }
+    ASSERT_TRUE(half.Initialize(&sh, scheme, ToRoundoff(false), d0, v0, 0.0));
+    int iterations[3] = {0, 0, 0};
+    double drift[3] = {0.0, 0.0, 0.0}, step_error = 0.0;
+    for (int n = 0; n < kSteps; ++n) {
+      for (int k = 0; k < 3; ++k) {
+        const StepResult r = integ[k].Step(kDt);
+        ASSERT_TRUE(r.ok()) << "step " << n << " predictor " << k;
+        iterations[k] += r.iterations;
+        drift[k] = std::max(drift[k], std::abs(integ[k].d()(0) - integ[0].d()(0)));
+      }
+      ASSERT_TRUE(half.Step(0.5 * kDt).ok() && half.Step(0.5 * kDt).ok());
+      step_error = std::max(step_error, std::abs(integ[0].d()(0) - half.d()(0)));
+    }
+    std::printf("%-20s keep_tangent %d: iterations constant %d linear %d quadratic %d; max |d - "
+                "d_constant| %.2e %.2e m; time-step error %.2e m; factorisations %lld %lld %lld\n",
+                TypeParam::kName, keep, iterations[0], iterations[1], iterations[2], drift[1], drift[2],
+                step_error, integ[0].factorisations(), integ[1].factorisations(), integ[2].factorisations());
+    for (int k = 1; k < 3; ++k) {
+      EXPECT_LE(drift[k], kNewtonShareOfStepError * step_error) << k;
+      EXPECT_LE(iterations[k], iterations[0]) << k;
+    }
+  }
+}
+
+// The extrapolation uses only converged steps of the same size: constant acceleration on the first
+// step, after a change of dt and after a failed step; then linear, then quadratic. The recorded
+// starting state is the formula's, computed here from the converged states (same operations).
+TYPED_TEST(NewmarkFamilyTest, PredictorFallsBackToConstantAcceleration) {
+  const NewmarkParams scheme = TypeParam::Params();
+  const SdofParams p = ForcedDamped();
+  NewtonSettings newton = ToRoundoff(false);
+  newton.predictor = Predictor::kQuadraticAcceleration;
+  PredictionRecorder sys(p);
+  NewmarkIntegrator integ;
+  ASSERT_TRUE(integ.Initialize(&sys, scheme, newton, Eigen::VectorXd::Constant(1, 0.2),
+                               Eigen::VectorXd::Zero(1), 0.0));
+  const double dt = 0.02, b = scheme.beta;
+  std::vector<double> a_hist;  // converged accelerations, same dt, newest last
+  auto step = [&](double h, int expected_order) {
+    const double dn = integ.d()(0), vn = integ.v()(0), an = integ.a()(0);
+    double expected_d = dn + h * vn + 0.5 * h * h * an;
+    if (expected_order > 0) {
+      const size_t m = a_hist.size();
+      const double ap = expected_order == 1 ? 2.0 * an - a_hist[m - 2]
+                                            : 3.0 * (an - a_hist[m - 2]) + a_hist[m - 3];
+      expected_d = dn + h * vn + ((0.5 - b) * h * h * an + b * h * h * ap);
+    }
+    ASSERT_TRUE(integ.Step(h).ok());
+    EXPECT_EQ(integ.predictor_order(), expected_order);
+    EXPECT_EQ(sys.predicted(), expected_d) << "order " << expected_order;
+    a_hist.push_back(integ.a()(0));
+  };
+  a_hist.push_back(integ.a()(0));
+  step(dt, 0);
+  step(dt, 1);
+  step(dt, 2);
+  step(dt, 2);
+  a_hist = {integ.a()(0)};
+  step(0.5 * dt, 0);  // another dt
+  step(0.5 * dt, 1);
+  a_hist = {integ.a()(0)};
+  step(dt, 0);  // back to dt: the history at dt/2 does not count
+  step(dt, 1);
+  // A failed step (the system reports a singular tangent once) leaves the state in place; the retry
+  // with the same dt starts from constant acceleration.
+  sys.FailNextEvaluate();
+  EXPECT_EQ(integ.Step(dt).status, StepResult::Status::kSingular);
+  a_hist = {integ.a()(0)};
+  step(dt, 0);
+  step(dt, 1);
+  // A step cut: the two halves are steps of dt/2 (constant acceleration, then linear over the first
+  // half), and the next full step starts from constant acceleration again.
+  sys.FailNextEvaluate();
+  const StepResult cut = integ.Advance(dt);
+  ASSERT_TRUE(cut.ok());
+  EXPECT_EQ(cut.cuts, 1);
+  EXPECT_EQ(integ.predictor_order(), 1);
+  a_hist = {integ.a()(0)};
+  step(dt, 0);
+  step(dt, 1);
+}
 }  // namespace
 }  // namespace fps::engine

@@ -2,6 +2,8 @@
 
 #include <cmath>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -230,7 +232,23 @@ TEST(ScenarioLoader, DefaultsAreApplied) {
   EXPECT_EQ(a.start, StartMode::kStatics);
   EXPECT_EQ(a.newton.max_iterations, 25);
   EXPECT_EQ(a.newton.max_step_cuts, 6);
+  EXPECT_EQ(a.newton.predictor, NewtonPredictor::kConstantAcceleration);
   EXPECT_EQ(a.statics.load_steps, 10);
+}
+
+TEST(ScenarioLoader, NewtonPredictorIsReadAndWrittenBack) {
+  for (const auto& [word, value] : std::vector<std::pair<std::string, NewtonPredictor>>{
+           {"constant_acceleration", NewtonPredictor::kConstantAcceleration},
+           {"linear_acceleration", NewtonPredictor::kLinearAcceleration},
+           {"quadratic_acceleration", NewtonPredictor::kQuadraticAcceleration}}) {
+    SCOPED_TRACE(word);
+    const Scenario s = LoadScenarioText(Minimal("", "analysis: {newton: {predictor: " + word + "}}\n"),
+                                        "p.yaml", "");
+    EXPECT_EQ(s.analysis.newton.predictor, value);
+    const std::string y = ExpandedScenarioYaml(s);
+    EXPECT_NE(y.find("    predictor: " + word + "\n"), std::string::npos);
+    EXPECT_EQ(LoadScenarioText(y, "e.yaml", "").analysis.newton.predictor, value);
+  }
 }
 
 TEST(ScenarioLoader, ExpandedYamlRoundTrips) {
@@ -317,6 +335,8 @@ TEST(ScenarioLoader, RangeAndCrossChecks) {
       {Minimal("", "analysis: {ramp_s: -1}\n"), "analysis.ramp_s", "must be >= 0"},
       {Minimal("", "analysis: {newton: {max_iterations: 2.5}}\n"), "analysis.newton.max_iterations",
        "expected an integer, got '2.5'"},
+      {Minimal("", "analysis: {newton: {predictor: linear_acceleraton}}\n"), "analysis.newton.predictor",
+       "did you mean 'linear_acceleration'"},
       {Minimal("", "environment: {depth_m: 50}\n"), "lines[0].anchor", "below the seabed"},
       {Minimal("", "environment: {current: [{depth_m: 10, speed_m_s: 1}, {depth_m: 5, speed_m_s: 0}]}\n"),
        "environment.current[1].depth_m", "strictly increasing"},

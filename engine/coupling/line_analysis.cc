@@ -58,6 +58,7 @@ NewtonSettings NewtonFromSpec(const NewtonSpec& s) {
   n.max_step_cuts = s.max_step_cuts;
   n.keep_tangent = s.keep_tangent;
   n.convergence_test = s.convergence_test;
+  n.predictor = s.predictor;
   return n;
 }
 

@@ -1,5 +1,6 @@
 #include "engine/integrators/newmark_family.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -12,6 +13,73 @@ namespace {
 // correction, and a normal, quadratically converging iteration never backtracks at all.
 constexpr int kMaxBacktracks = 10;
 constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// Step's vector loops over the DOFs. The arrays are distinct buffers (__restrict: without it the
+// compiler does not vectorise loops over this many arrays); per entry, the operations and their
+// order are those of the Eigen expressions they replaced (same bits).
+
+// Constant acceleration: d = d_n + dt v_n + (dt^2/2) a_n, v = v_n + dt a_n, a = a_n,
+// abar = (1 - alpha_m) a + alpha_m a_n.
+void PredictConstantAcceleration(int n, double dt, double half_dt2, double cam, double am,
+                                 const double* __restrict dn, const double* __restrict vn,
+                                 const double* __restrict an, double* __restrict d,
+                                 double* __restrict v, double* __restrict a, double* __restrict abar) {
+  for (int i = 0; i < n; ++i) {
+    d[i] = dn[i] + dt * vn[i] + half_dt2 * an[i];
+    v[i] = vn[i] + dt * an[i];
+    a[i] = an[i];
+    abar[i] = cam * an[i] + am * an[i];  // a = a_n
+  }
+}
+
+// Extrapolated a* (2 a_n - a_{n-1}, or 3 (a_n - a_{n-1}) + a_{n-2} when a2 != nullptr), and the
+// Newmark update with it: d = d_n + dt v_n + ((1/2 - beta) dt^2 a_n + beta dt^2 a*),
+// v = v_n + ((1 - gamma) dt a_n + gamma dt a*), abar = (1 - alpha_m) a* + alpha_m a_n.
+void PredictExtrapolated(int n, double dt, double dd_n, double dd_p, double dv_n, double dv_p,
+                         double cam, double am, const double* __restrict dn,
+                         const double* __restrict vn, const double* __restrict an,
+                         const double* __restrict a1, const double* __restrict a2,
+                         double* __restrict d, double* __restrict v, double* __restrict a,
+                         double* __restrict abar) {
+  for (int i = 0; i < n; ++i) {
+    const double ap = a2 != nullptr ? 3.0 * (an[i] - a1[i]) + a2[i] : 2.0 * an[i] - a1[i];
+    d[i] = dn[i] + dt * vn[i] + (dd_n * an[i] + dd_p * ap);
+    v[i] = vn[i] + (dv_n * an[i] + dv_p * ap);
+    a[i] = ap;
+    abar[i] = cam * ap + am * an[i];
+  }
+}
+
+// rhs = -r = -(M abar + (1 - alpha_f) G + alpha_f G_n).
+void NegatedResidual(int n, double caf, double af, const double* __restrict inertia,
+                     const double* __restrict force, const double* __restrict gn,
+                     double* __restrict rhs) {
+  for (int i = 0; i < n; ++i) rhs[i] = -(inertia[i] + caf * force[i] + af * gn[i]);
+}
+
+// The Newton correction: d += x, a += ca x, v += cv x; abar = (1 - alpha_m) a + alpha_m a_n.
+void Correct(int n, double ca, double cv, double cam, double am, const double* __restrict x,
+             const double* __restrict an, double* __restrict d, double* __restrict v,
+             double* __restrict a, double* __restrict abar) {
+  for (int i = 0; i < n; ++i) {
+    d[i] += x[i];
+    a[i] += ca * x[i];
+    v[i] += cv * x[i];
+    abar[i] = cam * a[i] + am * an[i];
+  }
+}
+
+// A line-search step back along the increment s: d -= cd s, a -= ca s, v -= cv s; abar as above.
+void BackTrack(int n, double cd, double ca, double cv, double cam, double am,
+               const double* __restrict s, const double* __restrict an, double* __restrict d,
+               double* __restrict v, double* __restrict a, double* __restrict abar) {
+  for (int i = 0; i < n; ++i) {
+    d[i] -= cd * s[i];
+    a[i] -= ca * s[i];
+    v[i] -= cv * s[i];
+    abar[i] = cam * a[i] + am * an[i];
+  }
+}
 }  // namespace
 
 NewmarkParams NewmarkParams::Newmark(double beta, double gamma) {
@@ -69,6 +137,9 @@ NewtonNorms NewmarkSystem::Norms(const Eigen::VectorXd& r, const Eigen::VectorXd
   n.residual_l2 = r.norm();
   Eigen::Index worst = 0;
   n.residual_max = r.size() ? r.cwiseAbs().maxCoeff(&worst) : 0.0;
+  // maxCoeff passes over a NaN after entry 0; the 2-norm does not, and a NaN residual must reach
+  // Step's non-finite test (it could otherwise pass the convergence test).
+  if (std::isnan(n.residual_l2)) n.residual_max = n.residual_l2;
   n.worst_dof = static_cast<int>(worst);
   if (dx != nullptr) n.increment_max = dx->size() ? dx->cwiseAbs().maxCoeff() : 0.0;
   return n;
@@ -95,6 +166,12 @@ bool NewmarkIntegrator::Initialize(NewmarkSystem* system, const NewmarkParams& p
   for (auto* vec : {&d_, &v_, &a_, &g_, &dn_, &vn_, &an_, &gn_, &abar_,
                     &inertia_, &force_, &r_, &step_})
     vec->setZero(n);
+  const bool extrapolates = newton_.predictor != NewtonSettings::Predictor::kConstantAcceleration;
+  a_prev_.setZero(extrapolates ? n : 0);
+  a_prev2_.setZero(newton_.predictor == NewtonSettings::Predictor::kQuadraticAcceleration ? n : 0);
+  history_steps_ = 0;
+  history_dt_ = 0.0;
+  predictor_order_ = 0;
   history_.reserve(newton_.max_iterations + 1);
   tangent_valid_ = false;  // the factorisation is the mass matrix's
   d_ = d0;
@@ -115,19 +192,48 @@ bool NewmarkIntegrator::Initialize(NewmarkSystem* system, const NewmarkParams& p
 }
 
 StepResult NewmarkIntegrator::Step(double dt) {
+  // The vector work is fused into a few explicit loops (one per stage below), each doing per entry
+  // exactly the floating-point operations, in the same order, of the Eigen expressions it replaced
+  // (the build uses -ffp-contract=off), so the result has the same bits; the norms stay the
+  // system's (NewmarkSystem::Norms: Eigen's 2-norm sums in a blocked order that is part of the
+  // result). The start-of-step state is kept by
+  // swapping buffers (O(1), no allocation) instead of copying: dn_ ... gn_ hold d_n ... G_n during
+  // the step, and a failed step swaps them back.
   const double beta = params_.beta, gamma = params_.gamma;
   const double am = params_.alpha_m, af = params_.alpha_f;
-  dn_ = d_;
-  vn_ = v_;
-  an_ = a_;
-  gn_ = g_;
+  const double cam = 1.0 - am, caf = 1.0 - af;
+  d_.swap(dn_);
+  v_.swap(vn_);
+  a_.swap(an_);
+  g_.swap(gn_);
   const double t_new = t_ + dt;
   sys_->PrepareStep(t_new, dn_.data(), vn_.data());
 
-  // Predictor: constant acceleration, a_{n+1} = a_n.
-  d_ = dn_ + dt * vn_ + (0.5 * dt * dt) * an_;
-  v_ = vn_ + dt * an_;
-  a_ = an_;
+  const int n = static_cast<int>(d_.size());
+  double* const d = d_.data();
+  double* const v = v_.data();
+  double* const a = a_.data();
+  double* const abar = abar_.data();
+  const double* const dn = dn_.data();
+  const double* const vn = vn_.data();
+  const double* const an = an_.data();
+  const double* const gn = gn_.data();
+  const double* const inertia = inertia_.data();
+  const double* const force = force_.data();
+
+  // Predictor (NewtonSettings::predictor), with abar = (1 - alpha_m) a + alpha_m a_n of iteration 0.
+  if (dt != history_dt_) history_steps_ = 0;  // extrapolate only over steps of this size
+  const int wanted = newton_.predictor == NewtonSettings::Predictor::kQuadraticAcceleration ? 2
+                     : newton_.predictor == NewtonSettings::Predictor::kLinearAcceleration  ? 1
+                                                                                            : 0;
+  predictor_order_ = std::min(wanted, history_steps_);
+  if (predictor_order_ == 0) {
+    PredictConstantAcceleration(n, dt, 0.5 * dt * dt, cam, am, dn, vn, an, d, v, a, abar);
+  } else {
+    PredictExtrapolated(n, dt, (0.5 - beta) * dt * dt, beta * dt * dt, (1.0 - gamma) * dt, gamma * dt,
+                        cam, am, dn, vn, an, a_prev_.data(),
+                        predictor_order_ == 2 ? a_prev2_.data() : nullptr, d, v, a, abar);
+  }
 
   TangentWeights w;
   w.mass = (1.0 - am) / (beta * dt * dt);
@@ -137,6 +243,11 @@ StepResult NewmarkIntegrator::Step(double dt) {
   const double da_dd = 1.0 / (beta * dt * dt);
   const double dv_dd = gamma / (beta * dt);
 
+  // The residual, stored negated as the right-hand side of the correction J dx = -r:
+  //   r = M abar + (1 - alpha_f) G(d, v) + alpha_f G_n.
+  // Every norm of -r equals that of r (squares and magnitudes do not see the sign).
+  auto negated_residual = [&] { NegatedResidual(n, caf, af, inertia, force, gn, r_.data()); };
+
   StepResult res;
   history_.clear();
   double inc = 0.0, last_norm2 = 0.0;
@@ -145,7 +256,7 @@ StepResult NewmarkIntegrator::Step(double dt) {
   // dt: the weights above depend on dt only).
   const bool kept = newton_.keep_tangent && tangent_valid_ && tangent_dt_ == dt;
   for (int it = 0;; ++it) {
-    abar_ = (1.0 - am) * a_ + am * an_;
+    // abar_ is up to date with a_ here (predictor, correction and backtracking loops).
     // Later iterations first evaluate the residual alone (about a quarter of the cost) and assemble
     // the tangent only if they have to iterate again. Modified Newton keeps the factorisation of
     // iteration 0.
@@ -154,8 +265,7 @@ StepResult NewmarkIntegrator::Step(double dt) {
       tangent_valid_ = false;
       ++factorisations_;
     }
-    if (!sys_->Evaluate(d_.data(), v_.data(), abar_.data(), inertia_.data(), force_.data(),
-                        assemble ? &w : nullptr)) {
+    if (!sys_->Evaluate(d, v, abar, inertia_.data(), force_.data(), assemble ? &w : nullptr)) {
       res.status = StepResult::Status::kSingular;
       res.iterations = it;
       break;
@@ -165,7 +275,7 @@ StepResult NewmarkIntegrator::Step(double dt) {
       tangent_dt_ = dt;
     }
     bool backtracked = false;
-    r_ = inertia_ + (1.0 - af) * force_ + af * gn_;
+    negated_residual();
     // The norms of this residual and of the increment that led to it, in one call (one reduction
     // for a system split over processes).
     NewtonNorms norms = sys_->Norms(r_, it > 0 ? &step_ : nullptr);
@@ -180,19 +290,17 @@ StepResult NewmarkIntegrator::Step(double dt) {
     // trigger it, so smooth problems give the same bits as before.
     if (it > 0) {
       double lambda = 1.0;
+      const double* const s = step_.data();
       for (int bt = 0; bt < kMaxBacktracks && !(norms.residual_l2 < last_norm2); ++bt) {
         backtracked = true;
         lambda *= 0.5;  // from λ to λ/2: move back by (λ/2) × step
-        d_ -= lambda * step_;
-        a_ -= (lambda * da_dd) * step_;
-        v_ -= (lambda * dv_dd) * step_;
+        BackTrack(n, lambda, lambda * da_dd, lambda * dv_dd, cam, am, s, an, d, v, a, abar);
         inc *= 0.5;
-        abar_ = (1.0 - am) * a_ + am * an_;
-        if (!sys_->Evaluate(d_.data(), v_.data(), abar_.data(), inertia_.data(), force_.data(), nullptr)) {
+        if (!sys_->Evaluate(d, v, abar, inertia_.data(), force_.data(), nullptr)) {
           failed = true;
           break;
         }
-        r_ = inertia_ + (1.0 - af) * force_ + af * gn_;
+        negated_residual();
         norms = sys_->Norms(r_, nullptr);
       }
       if (failed) {
@@ -228,8 +336,16 @@ StepResult NewmarkIntegrator::Step(double dt) {
     if (it > 0 && error_estimate <= newton_.displacement_tolerance &&
         res.residual_norm <= newton_.residual_tolerance) {
       res.status = StepResult::Status::kConverged;
-      g_ = force_;
+      g_.swap(force_);  // g_ = G(d_{n+1}, v_{n+1}, t_{n+1}); force_ is rewritten before any use
       t_ = t_new;
+      if (wanted > 0) {
+        // a_n becomes a_{n-1} of the next step (and a_{n-1} its a_{n-2}).
+        if (history_dt_ != dt) history_steps_ = 0;
+        history_dt_ = dt;
+        if (wanted == 2) a_prev2_.swap(a_prev_);
+        a_prev_.swap(an_);  // an_ is rewritten at the start of the next step
+        history_steps_ = std::min(history_steps_ + 1, wanted);
+      }
       sys_->AcceptStep();
       res.max_iterations = it;
       return res;
@@ -241,27 +357,28 @@ StepResult NewmarkIntegrator::Step(double dt) {
     if (it > 0 && !newton_.modified && !contracting) {
       tangent_valid_ = false;
       ++factorisations_;
-      if (!sys_->Evaluate(d_.data(), v_.data(), abar_.data(), inertia_.data(), force_.data(), &w)) {
+      if (!sys_->Evaluate(d, v, abar, inertia_.data(), force_.data(), &w)) {
         res.status = StepResult::Status::kSingular;
         break;
       }
       tangent_valid_ = true;
       tangent_dt_ = dt;
     }
-    r_ = -r_;
-    sys_->Solve(r_.data());
-    step_ = r_;  // its max-norm comes with the next residual's norms
-    d_ += r_;
-    a_ += da_dd * r_;
-    v_ += dv_dd * r_;
+    sys_->Solve(r_.data());  // r_ = dx = -J^-1 r
+    // The correction d += dx, a += dx / (beta dt^2), v += gamma dx / (beta dt), and abar of the next
+    // iteration. The increment is kept for the line search and its max-norm (step_ = dx: a swap,
+    // r_ is rewritten by the next residual).
+    Correct(n, da_dd, dv_dd, cam, am, r_.data(), an, d, v, a, abar);
+    r_.swap(step_);
   }
   res.max_iterations = res.iterations;
   tangent_valid_ = false;  // made at a state that did not converge (and a cut changes dt)
-  // Failed: leave the start-of-step state in place.
-  d_ = dn_;
-  v_ = vn_;
-  a_ = an_;
-  g_ = gn_;
+  history_steps_ = 0;      // the retry (a cut) starts from constant acceleration
+  // Failed: put the start-of-step state back in place.
+  d_.swap(dn_);
+  v_.swap(vn_);
+  a_.swap(an_);
+  g_.swap(gn_);
   return res;
 }
 

@@ -103,6 +103,20 @@ struct NewtonSettings {
   ConvergenceTest convergence_test = ConvergenceTest::kIncrement;
   // The largest contraction for which the estimate is trusted: at θ = 1/2 the bound equals the increment.
   static constexpr double kMaxTrustedContraction = 0.5;
+  // The predictor, the state Newton starts from: a predicted acceleration a* and d, v from the
+  // Newmark update with it,
+  //   d* = d_n + dt v_n + dt^2 [(1/2 - beta) a_n + beta a*],  v* = v_n + dt [(1 - gamma) a_n + gamma a*],
+  //   kConstantAcceleration:  a* = a_n (d* = d_n + dt v_n + dt^2/2 a_n); error of d* O(dt^3);
+  //   kLinearAcceleration:    a* = 2 a_n - a_{n-1}; O(dt^4);
+  //   kQuadraticAcceleration: a* = 3 (a_n - a_{n-1}) + a_{n-2}; O(dt^5),
+  // (the converged d_{n+1} - d* = beta dt^2 (a_{n+1} - a*), and a_{n+1} - a* is the first, second or
+  // third difference of a smooth sequence). The extrapolations use the previous converged steps only
+  // when they had this step's dt (the same values compared exactly) and none failed since; otherwise
+  // the highest order those steps allow (the first step and the first after a step cut or a change
+  // of dt: constant acceleration). Linear extrapolation equals adding the last step's total Newton
+  // correction to the constant-acceleration predictor, which is beta dt^2 (a_n - a_{n-1}).
+  using Predictor = NewtonPredictor;
+  Predictor predictor = Predictor::kConstantAcceleration;
 };
 
 struct StepResult {
@@ -138,6 +152,9 @@ class NewmarkIntegrator {
   // Tangent assemblies + factorisations so far (Step's Evaluate calls with weights), for tests and
   // reports of NewtonSettings::keep_tangent.
   long long factorisations() const { return factorisations_; }
+  // The extrapolation order the last Step's predictor used: 0 = constant acceleration, 1 = linear,
+  // 2 = quadratic (NewtonSettings::predictor; lower after a fall-back).
+  int predictor_order() const { return predictor_order_; }
 
   double time() const { return t_; }
   const Eigen::VectorXd& d() const { return d_; }
@@ -161,6 +178,12 @@ class NewmarkIntegrator {
   bool tangent_valid_ = false;
   double tangent_dt_ = 0.0;
   long long factorisations_ = 0;
+  // Predictor history (NewtonSettings::predictor): a_{n-1}, a_{n-2} of the last history_steps_
+  // converged steps, all of size history_dt_.
+  Eigen::VectorXd a_prev_, a_prev2_;
+  int history_steps_ = 0;
+  double history_dt_ = 0.0;
+  int predictor_order_ = 0;
 };
 
 }  // namespace fps::engine

@@ -227,6 +227,8 @@ struct IntegratorSpec {
 
 // analysis.newton.convergence_test (NewtonSettings::convergence_test has the equations).
 enum class NewtonConvergenceTest { kIncrement, kContractionEstimate };
+// analysis.newton.predictor (NewtonSettings::predictor has the equations).
+enum class NewtonPredictor { kConstantAcceleration, kLinearAcceleration, kQuadraticAcceleration };
 
 struct NewtonSpec {
   int max_iterations = 25;
@@ -242,6 +244,9 @@ struct NewtonSpec {
   // Keep the factorisation across steps while it contracts by reuse_contraction (> 0 required).
   bool keep_tangent = false;
   NewtonConvergenceTest convergence_test = NewtonConvergenceTest::kIncrement;
+  // The state a step's Newton iteration starts from: a_{n+1} = a_n, or extrapolated from the last
+  // two or three converged steps of the same size.
+  NewtonPredictor predictor = NewtonPredictor::kConstantAcceleration;
 };
 
 struct StaticsSpec {

@@ -79,6 +79,10 @@ const std::vector<std::pair<std::string, StartMode>> kStarts = {
 const std::vector<std::pair<std::string, NewtonConvergenceTest>> kConvergenceTests = {
     {"increment", NewtonConvergenceTest::kIncrement},
     {"contraction_estimate", NewtonConvergenceTest::kContractionEstimate}};
+const std::vector<std::pair<std::string, NewtonPredictor>> kPredictors = {
+    {"constant_acceleration", NewtonPredictor::kConstantAcceleration},
+    {"linear_acceleration", NewtonPredictor::kLinearAcceleration},
+    {"quadratic_acceleration", NewtonPredictor::kQuadraticAcceleration}};
 
 template <class E>
 std::string WordOf(E value, const std::vector<std::pair<std::string, E>>& choices) {
@@ -742,6 +746,7 @@ class Loader {
       n.ReadInt("max_step_cuts", nw.max_step_cuts, Need::kOptional, Range::AtLeast(0, ">= 0"));
       n.ReadBool("keep_tangent", nw.keep_tangent);
       n.ReadChoice("convergence_test", nw.convergence_test, kConvergenceTests);
+      n.ReadChoice("predictor", nw.predictor, kPredictors);
       // A kept factorisation is judged by its contraction: without that test it would never be renewed.
       if (nw.keep_tangent && nw.reuse_contraction == 0.0)
         sink_.Add(n.PathOf("keep_tangent"), n.MarkOf("keep_tangent"),
@@ -1023,6 +1028,7 @@ std::string ExpandedScenarioYaml(const Scenario& s) {
   o << "    max_step_cuts: " << a.newton.max_step_cuts << "\n";
   o << "    keep_tangent: " << Bool(a.newton.keep_tangent) << "\n";
   o << "    convergence_test: " << WordOf(a.newton.convergence_test, kConvergenceTests) << "\n";
+  o << "    predictor: " << WordOf(a.newton.predictor, kPredictors) << "\n";
   o << "  statics:\n";
   o << "    max_iterations: " << a.statics.max_iterations << "\n";
   o << "    tolerance: " << Num(a.statics.tolerance) << "\n";
