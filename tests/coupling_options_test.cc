@@ -1,6 +1,7 @@
 // Coupling options of issue 5: each line with its own time step in weak coupling (subcycling inside
 // the hull step), and the paper's stiff connection elements in strong coupling beside the exact
 // kinematic constraint (engine/coupling/weak_coupling.h, strong_coupling.h).
+#include <bit>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -639,6 +640,57 @@ TEST(NewtonPredictor, ExtrapolatedStartFindsTheTightRoot) {
                 worst[1], iterations[1]);
     constexpr double kSameRoot_m = 1e-5;  // 10x the increment tolerance, as above
     for (int k = 0; k < 2; ++k) EXPECT_LE(worst[k], kSameRoot_m) << static_cast<int>(kind) << " predictor " << k;
+  }
+}
+
+
+// analysis.newton.lines reaches every line's own Newton iteration in weak coupling (the same bits as
+// setting the keys in analysis.newton itself, which WkC's lines read too), and nothing in strong
+// coupling, whose lines have no Newton iteration of their own (the same bits as without it).
+TEST(LineNewton, WeakCouplingLinesUseItAndStrongCouplingIgnoresIt) {
+  auto run = [](const Scenario& sc, int steps, std::vector<Vec3>* hull, long* iterations) {
+    SerialRunner serial;
+    FloatingSystem f(sc, &serial);
+    ASSERT_TRUE(f.SolveStatics().converged);
+    f.StartDynamics();
+    for (int n = 0; n < steps; ++n) {
+      const CoupledStepReport r = f.Step(0.05);
+      ASSERT_TRUE(r.ok) << "step " << n;
+      *iterations += r.newton_iterations;
+      hull->push_back(f.hull_state().position);
+    }
+  };
+  auto same_bits = [](const std::vector<Vec3>& a, const std::vector<Vec3>& b) {
+    if (a.size() != b.size()) return false;
+    for (std::size_t i = 0; i < a.size(); ++i)
+      for (int c = 0; c < 3; ++c)
+        if (std::bit_cast<std::uint64_t>(a[i](c)) != std::bit_cast<std::uint64_t>(b[i](c))) return false;
+    return true;
+  };
+  constexpr int kSteps = 60;
+  for (CouplingKind kind : {CouplingKind::kWkc, CouplingKind::kStcCondensed}) {
+    SCOPED_TRACE(static_cast<int>(kind));
+    Scenario base = WaveCase(kind, 0.05);
+    base.analysis.newton.convergence_test = NewtonConvergenceTest::kContractionEstimate;
+    Scenario top = base, lines = base;
+    top.analysis.newton.keep_tangent = true;
+    top.analysis.newton.predictor = NewtonPredictor::kQuadraticAcceleration;
+    lines.analysis.line_newton.keep_tangent = true;
+    lines.analysis.line_newton.predictor = NewtonPredictor::kQuadraticAcceleration;
+    std::vector<Vec3> h_base, h_top, h_lines;
+    long it_base = 0, it_top = 0, it_lines = 0;
+    run(base, kSteps, &h_base, &it_base);
+    run(top, kSteps, &h_top, &it_top);
+    run(lines, kSteps, &h_lines, &it_lines);
+    // The settings must change the run (where Newton starts), else this test proves nothing.
+    EXPECT_FALSE(same_bits(h_top, h_base)) << "the two keys changed nothing";
+    if (kind == CouplingKind::kWkc) {
+      EXPECT_TRUE(same_bits(h_lines, h_top)) << "WkC lines did not take analysis.newton.lines";
+      EXPECT_EQ(it_lines, it_top);
+    } else {
+      EXPECT_TRUE(same_bits(h_lines, h_base)) << "StC changed with analysis.newton.lines";
+      EXPECT_EQ(it_lines, it_base);
+    }
   }
 }
 

@@ -251,6 +251,38 @@ TEST(ScenarioLoader, NewtonPredictorIsReadAndWrittenBack) {
   }
 }
 
+// analysis.newton.lines: the keys given replace analysis.newton's for the lines' own steps only; the
+// others follow analysis.newton, also when a program changes it after loading; written back as given.
+TEST(ScenarioLoader, LineNewtonOverridesOnlyTheKeysGiven) {
+  const Scenario s = LoadScenarioText(
+      Minimal("", "analysis: {newton: {max_step_cuts: 4, convergence_test: contraction_estimate,\n"
+                  "  lines: {keep_tangent: true, predictor: quadratic_acceleration}}}\n"),
+      "l.yaml", "");
+  EXPECT_FALSE(s.analysis.newton.keep_tangent);
+  EXPECT_EQ(s.analysis.newton.predictor, NewtonPredictor::kConstantAcceleration);
+  NewtonSpec lines = LineNewton(s.analysis);
+  EXPECT_TRUE(lines.keep_tangent);
+  EXPECT_EQ(lines.predictor, NewtonPredictor::kQuadraticAcceleration);
+  EXPECT_EQ(lines.max_step_cuts, 4);
+  EXPECT_EQ(lines.convergence_test, NewtonConvergenceTest::kContractionEstimate);
+  Scenario changed = s;
+  changed.analysis.newton.max_step_cuts = 2;  // not overridden: the lines follow
+  changed.analysis.newton.keep_tangent = false;
+  lines = LineNewton(changed.analysis);
+  EXPECT_EQ(lines.max_step_cuts, 2);
+  EXPECT_TRUE(lines.keep_tangent);
+  const std::string y = ExpandedScenarioYaml(s);
+  EXPECT_NE(y.find("    lines:\n      keep_tangent: true\n      predictor: quadratic_acceleration\n"),
+            std::string::npos)
+      << y;
+  const Scenario back = LoadScenarioText(y, "e.yaml", "");
+  EXPECT_EQ(ExpandedScenarioYaml(back), y);
+  // Without the mapping nothing is overridden and nothing is written.
+  const Scenario plain = LoadScenarioText(Minimal(), "p.yaml", "");
+  EXPECT_EQ(ExpandedScenarioYaml(plain).find("    lines:"), std::string::npos);
+  EXPECT_EQ(LineNewton(plain.analysis).keep_tangent, plain.analysis.newton.keep_tangent);
+}
+
 TEST(ScenarioLoader, ExpandedYamlRoundTrips) {
   for (const std::string& path : {kData + "loader_complete.yaml", kData + "loader_minimal.yaml",
                                   std::string(FPS_SOURCE_DIR) + "/scenarios/taut_mooring.yaml"}) {
@@ -337,6 +369,12 @@ TEST(ScenarioLoader, RangeAndCrossChecks) {
        "expected an integer, got '2.5'"},
       {Minimal("", "analysis: {newton: {predictor: linear_acceleraton}}\n"), "analysis.newton.predictor",
        "did you mean 'linear_acceleration'"},
+      {Minimal("", "analysis: {newton: {lines: {max_step_cuts: -1}}}\n"), "analysis.newton.lines.max_step_cuts",
+       ">= 0"},
+      {Minimal("", "analysis: {newton: {lines: {keep_tangnt: true}}}\n"), "analysis.newton.lines.keep_tangnt",
+       "keep_tangent"},
+      {Minimal("", "analysis: {newton: {reuse_contraction: 0, lines: {keep_tangent: true}}}\n"),
+       "analysis.newton.lines.keep_tangent", "needs reuse_contraction > 0"},
       {Minimal("", "environment: {depth_m: 50}\n"), "lines[0].anchor", "below the seabed"},
       {Minimal("", "environment: {current: [{depth_m: 10, speed_m_s: 1}, {depth_m: 5, speed_m_s: 0}]}\n"),
        "environment.current[1].depth_m", "strictly increasing"},

@@ -392,7 +392,8 @@ CoupledStaticsReport FloatingSystem::SolveStatics() {
 void FloatingSystem::StartDynamics() {
   const AnalysisSpec& an = scenario_.analysis;
   const NewmarkParams params = NewmarkParams::FromSpec(an.integrator);
-  const NewtonSettings newton = NewtonFromSpec(an.newton);
+  const NewtonSettings newton = NewtonFromSpec(an.newton);            // the coupled system (StC)
+  const NewtonSettings line_newton = NewtonFromSpec(LineNewton(an));  // every line's own steps
   std::vector<LineSolver*> lines;
   for (auto& s : solvers_) lines.push_back(s.get());
   if (prescribed_) {
@@ -401,7 +402,7 @@ void FloatingSystem::StartDynamics() {
     prescribed_results_.assign(solvers_.size(), StepResult{});
     prescribed_substeps_ = LineSubsteps();
     for (int i = 0; i < num_lines(); ++i) {
-      if (!StartLineDynamics(i, params, newton)) {
+      if (!StartLineDynamics(i, params, line_newton)) {
         NumericalFailure f;
         f.line = line_name(i);
         f.what = "singular mass matrix at the start of the dynamics";
@@ -431,7 +432,7 @@ void FloatingSystem::StartDynamics() {
                                            runner_, frames, rotations);
     weak_->PlaceFairleads(hull0_);
     for (int i = 0; i < num_lines(); ++i) {
-      if (!StartLineDynamics(i, params, newton)) {
+      if (!StartLineDynamics(i, params, line_newton)) {
         NumericalFailure f;
         f.line = line_name(i);
         f.what = "singular mass matrix at the start of the dynamics";

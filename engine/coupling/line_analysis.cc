@@ -140,9 +140,9 @@ LineStaticsReport LineAnalysis::SolveStatics(int i) {
 bool LineAnalysis::StartDynamics(int i) {
   if (is_frame(i))
     return frames_[i]->StartDynamics(NewmarkParams::FromSpec(scenario_.analysis.integrator),
-                                     NewtonFromSpec(scenario_.analysis.newton), 0.0);
+                                     NewtonFromSpec(LineNewton(scenario_.analysis)), 0.0);
   return solvers_[i]->StartDynamics(NewmarkParams::FromSpec(scenario_.analysis.integrator),
-                                    NewtonFromSpec(scenario_.analysis.newton), 0.0);
+                                    NewtonFromSpec(LineNewton(scenario_.analysis)), 0.0);
 }
 
 std::vector<std::string> LineAnalysis::ChannelNames() const {

@@ -249,6 +249,32 @@ struct NewtonSpec {
   NewtonPredictor predictor = NewtonPredictor::kConstantAcceleration;
 };
 
+// Some of NewtonSpec's fields, each set or not (analysis.newton.lines).
+struct NewtonOverrides {
+  std::optional<int> max_iterations;
+  std::optional<double> displacement_tolerance_m, residual_tolerance;
+  std::optional<bool> modified;
+  std::optional<double> reuse_contraction;
+  std::optional<int> max_step_cuts;
+  std::optional<bool> keep_tangent;
+  std::optional<NewtonConvergenceTest> convergence_test;
+  std::optional<NewtonPredictor> predictor;
+
+  // base with the fields that are set replaced.
+  NewtonSpec Over(NewtonSpec base) const {
+    if (max_iterations) base.max_iterations = *max_iterations;
+    if (displacement_tolerance_m) base.displacement_tolerance_m = *displacement_tolerance_m;
+    if (residual_tolerance) base.residual_tolerance = *residual_tolerance;
+    if (modified) base.modified = *modified;
+    if (reuse_contraction) base.reuse_contraction = *reuse_contraction;
+    if (max_step_cuts) base.max_step_cuts = *max_step_cuts;
+    if (keep_tangent) base.keep_tangent = *keep_tangent;
+    if (convergence_test) base.convergence_test = *convergence_test;
+    if (predictor) base.predictor = *predictor;
+    return base;
+  }
+};
+
 struct StaticsSpec {
   int max_iterations = 200;
   double tolerance = 1e-8;  // relative residual (to the line's total weight) for equilibrium
@@ -264,10 +290,20 @@ struct AnalysisSpec {
   double ramp_s = 10.0;  // waves and top motion ramp in smoothly over this time (0 = none)
   double output_interval_s = 0.1;
   StartMode start = StartMode::kStatics;
+  // The Newton iteration of each step: of the coupled system (strong coupling), or of every line's
+  // own step (weak coupling, a prescribed hull, lines alone) unless line_newton says otherwise.
   NewtonSpec newton;
+  // analysis.newton.lines: the keys given there replace newton's for the lines' own Newton
+  // iterations (weak coupling, a prescribed hull, lines alone; strong coupling has none: its lines
+  // are part of the coupled system). LineNewton() applies them. A line step and a coupled step
+  // converge differently, so their fastest settings differ (docs/performance.md §13).
+  NewtonOverrides line_newton;
   StaticsSpec statics;
   CouplingSpec coupling;
 };
+
+// The Newton settings of the lines' own steps: analysis.newton with analysis.newton.lines over it.
+inline NewtonSpec LineNewton(const AnalysisSpec& a) { return a.line_newton.Over(a.newton); }
 
 struct Scenario {
   std::string name;

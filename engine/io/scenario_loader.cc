@@ -734,24 +734,43 @@ class Loader {
                 "must be >= dt_s = " + Num(an.dt_s) + ", got " + Num(an.output_interval_s));
     a.ReadChoice("start", an.start, kStarts);
     {
+      // analysis.newton, then analysis.newton.lines over it (AnalysisSpec::line_newton).
+      auto read_newton = [&](MapReader& n, NewtonSpec& nw) {
+        n.ReadInt("max_iterations", nw.max_iterations, Need::kOptional, Range::AtLeast(1, ">= 1"));
+        n.ReadDouble("displacement_tolerance_m", nw.displacement_tolerance_m, Need::kOptional, Range::Positive());
+        n.ReadDouble("residual_tolerance", nw.residual_tolerance, Need::kOptional, Range::Positive());
+        n.ReadBool("modified", nw.modified);
+        n.ReadDouble("reuse_contraction", nw.reuse_contraction, Need::kOptional,
+                     Range::Closed(0.0, kMaxReuseContraction, "in [0, 0.5]"));
+        // 0 is allowed: "never cut the step, fail at once" is a legitimate choice for a convergence study.
+        n.ReadInt("max_step_cuts", nw.max_step_cuts, Need::kOptional, Range::AtLeast(0, ">= 0"));
+        n.ReadBool("keep_tangent", nw.keep_tangent);
+        n.ReadChoice("convergence_test", nw.convergence_test, kConvergenceTests);
+        n.ReadChoice("predictor", nw.predictor, kPredictors);
+        // A kept factorisation is judged by its contraction: without that test it would never be renewed.
+        if (nw.keep_tangent && nw.reuse_contraction == 0.0)
+          sink_.Add(n.PathOf("keep_tangent"), n.MarkOf("keep_tangent"),
+                    "keep_tangent: true needs reuse_contraction > 0 (it decides when the kept factorisation "
+                    "is renewed), got reuse_contraction = 0");
+      };
       MapReader n(sink_, a.Child("newton"), "analysis.newton");
-      NewtonSpec& nw = an.newton;
-      n.ReadInt("max_iterations", nw.max_iterations, Need::kOptional, Range::AtLeast(1, ">= 1"));
-      n.ReadDouble("displacement_tolerance_m", nw.displacement_tolerance_m, Need::kOptional, Range::Positive());
-      n.ReadDouble("residual_tolerance", nw.residual_tolerance, Need::kOptional, Range::Positive());
-      n.ReadBool("modified", nw.modified);
-      n.ReadDouble("reuse_contraction", nw.reuse_contraction, Need::kOptional,
-                   Range::Closed(0.0, kMaxReuseContraction, "in [0, 0.5]"));
-      // 0 is allowed: "never cut the step, fail at once" is a legitimate choice for a convergence study.
-      n.ReadInt("max_step_cuts", nw.max_step_cuts, Need::kOptional, Range::AtLeast(0, ">= 0"));
-      n.ReadBool("keep_tangent", nw.keep_tangent);
-      n.ReadChoice("convergence_test", nw.convergence_test, kConvergenceTests);
-      n.ReadChoice("predictor", nw.predictor, kPredictors);
-      // A kept factorisation is judged by its contraction: without that test it would never be renewed.
-      if (nw.keep_tangent && nw.reuse_contraction == 0.0)
-        sink_.Add(n.PathOf("keep_tangent"), n.MarkOf("keep_tangent"),
-                  "keep_tangent: true needs reuse_contraction > 0 (it decides when the kept factorisation "
-                  "is renewed), got reuse_contraction = 0");
+      read_newton(n, an.newton);
+      // The lines' keys are read over a copy (so that the keep_tangent check sees the combination);
+      // those given become the overrides.
+      MapReader nl(sink_, n.Child("lines"), "analysis.newton.lines");
+      NewtonSpec lines = an.newton;
+      read_newton(nl, lines);
+      NewtonOverrides& o = an.line_newton;
+      if (nl.Has("max_iterations")) o.max_iterations = lines.max_iterations;
+      if (nl.Has("displacement_tolerance_m")) o.displacement_tolerance_m = lines.displacement_tolerance_m;
+      if (nl.Has("residual_tolerance")) o.residual_tolerance = lines.residual_tolerance;
+      if (nl.Has("modified")) o.modified = lines.modified;
+      if (nl.Has("reuse_contraction")) o.reuse_contraction = lines.reuse_contraction;
+      if (nl.Has("max_step_cuts")) o.max_step_cuts = lines.max_step_cuts;
+      if (nl.Has("keep_tangent")) o.keep_tangent = lines.keep_tangent;
+      if (nl.Has("convergence_test")) o.convergence_test = lines.convergence_test;
+      if (nl.Has("predictor")) o.predictor = lines.predictor;
+      nl.Finish();
       n.Finish();
     }
     {
@@ -1029,6 +1048,19 @@ std::string ExpandedScenarioYaml(const Scenario& s) {
   o << "    keep_tangent: " << Bool(a.newton.keep_tangent) << "\n";
   o << "    convergence_test: " << WordOf(a.newton.convergence_test, kConvergenceTests) << "\n";
   o << "    predictor: " << WordOf(a.newton.predictor, kPredictors) << "\n";
+  // Only the keys given (none: no `lines` mapping), so that the expanded file reads back the same.
+  const NewtonOverrides& lo = a.line_newton;
+  std::ostringstream ln;
+  if (lo.max_iterations) ln << "      max_iterations: " << *lo.max_iterations << "\n";
+  if (lo.displacement_tolerance_m) ln << "      displacement_tolerance_m: " << Num(*lo.displacement_tolerance_m) << "\n";
+  if (lo.residual_tolerance) ln << "      residual_tolerance: " << Num(*lo.residual_tolerance) << "\n";
+  if (lo.modified) ln << "      modified: " << Bool(*lo.modified) << "\n";
+  if (lo.reuse_contraction) ln << "      reuse_contraction: " << Num(*lo.reuse_contraction) << "\n";
+  if (lo.max_step_cuts) ln << "      max_step_cuts: " << *lo.max_step_cuts << "\n";
+  if (lo.keep_tangent) ln << "      keep_tangent: " << Bool(*lo.keep_tangent) << "\n";
+  if (lo.convergence_test) ln << "      convergence_test: " << WordOf(*lo.convergence_test, kConvergenceTests) << "\n";
+  if (lo.predictor) ln << "      predictor: " << WordOf(*lo.predictor, kPredictors) << "\n";
+  if (!ln.str().empty()) o << "    lines:\n" << ln.str();
   o << "  statics:\n";
   o << "    max_iterations: " << a.statics.max_iterations << "\n";
   o << "    tolerance: " << Num(a.statics.tolerance) << "\n";

@@ -114,7 +114,7 @@ engine::LoadContext DistributedWeakCoupling::ContextAt(double t) const {
 void DistributedWeakCoupling::Start() {
   const engine::Scenario& sc = sys_->scenario();
   const auto params = engine::NewmarkParams::FromSpec(sc.analysis.integrator);
-  const auto newton = engine::NewtonFromSpec(sc.analysis.newton);
+  const auto newton = engine::NewtonFromSpec(engine::LineNewton(sc.analysis));  // the lines' own steps
   state_ = sys_->hull_state();
   t_ = 0.0;
   // Models with memory take the initial state as their t = 0 sample (FloatingSystem::StartDynamics).
