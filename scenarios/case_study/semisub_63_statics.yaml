@@ -549,5 +549,9 @@ analysis:
   # for every coupling keeps the runs comparable.
   # Newton stops when the estimated error of the iterate (contraction x last increment) is below 1e-6 m,
   # one iteration earlier than the increment test in most steps, with the same error bound
-  # (docs/performance.md §10).
-  newton: {max_step_cuts: 4, convergence_test: contraction_estimate}
+  # (docs/performance.md §10). The lines' own steps (WkC) keep their factorisation across steps and
+  # start from the acceleration extrapolated quadratically: a full 1200 s 63-line WkC run took 169.8 s
+  # CPU against 209.0 s without, 6e-8 m RMS apart in surge and <= 1.9e-4 of a tension's std
+  # (docs/performance.md §12, §13). StC has no line iterations of its own; there the two would be slower.
+  newton: {max_step_cuts: 4, convergence_test: contraction_estimate,
+           lines: {keep_tangent: true, predictor: quadratic_acceleration}}
