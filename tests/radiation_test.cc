@@ -401,5 +401,59 @@ TEST(RadiationMemory, StageInterpolationOfTheHistory) {
   EXPECT_NEAR(mem.MemoryLoad(zero, 1.5)(0), -0.5 * (2.0 * 2.0 + 3.0), kRoundOff);
 }
 
+// The memory load against the trapezoid sum written out directly from the velocities the test fed in
+// (class comment: -dt [½ K_0 u_0 + Σ_{n=1}^{N} w_n K_n u_n], u_n = c h_{n-1} + (1 - c) h_n), for a
+// port-starboard decoupled kernel (the sums skip the cross products) and a fully coupled one (the
+// dense sums): the two paths must both be the convolution. The case-study hull's kernel (WAMIT file
+// of Jacob et al.'s semisub, cross terms written as exact zeros) takes the decoupled path.
+TEST(RadiationMemory, DecoupledAndDenseSumsAreTheConvolution) {
+  // Round-off of ~40 products summed: relative to the sum of magnitudes.
+  constexpr double kRoundOff = 1e-14;
+  const double dt = 0.25;
+  const int n_last = 7;
+  for (bool coupled : {false, true}) {
+    RetardationKernel k;
+    k.dt_s = dt;
+    for (int n = 0; n <= n_last; ++n) {
+      Mat6 m = Mat6::Zero();
+      for (int i = 0; i < 6; ++i)
+        for (int j = 0; j < 6; ++j)
+          if (i % 2 == j % 2 || coupled) m(i, j) = std::sin(1.0 + 0.7 * i + 1.3 * j + 0.37 * n) / (1.0 + n);
+      k.k.push_back(m);
+    }
+    RadiationMemory mem(k, Mat6::Zero(), Vec3::Zero());
+    EXPECT_EQ(mem.decoupled(), !coupled);
+    std::vector<Vec6> h;  // h[m] = velocity accepted at t = m dt (at rest before t = 0)
+    RigidBodyState s;
+    for (int m = 0; m <= 12; ++m) {
+      Vec6 x;
+      for (int i = 0; i < 6; ++i) x(i) = std::cos(0.3 * m + 0.9 * i) + 0.1 * i;
+      s.velocity = x.head<3>();
+      s.omega = x.tail<3>();
+      mem.AcceptStep(s, m * dt);
+      h.push_back(x);
+    }
+    const int last = 12;
+    auto hist = [&](int lag) { return last - lag >= 0 ? h[last - lag] : Vec6::Zero().eval(); };
+    const Vec6 u0 = (Vec6() << 0.2, -0.1, 0.3, 0.05, -0.02, 0.01).finished();
+    for (double c : {0.0, 0.5, 1.0}) {
+      Vec6 sum = 0.5 * (k.k[0] * u0);
+      Vec6 mag = 0.5 * (k.k[0].cwiseAbs() * u0.cwiseAbs());
+      for (int n = 1; n <= n_last; ++n) {
+        const double w = n == n_last ? 0.5 : 1.0;
+        const Vec6 un = c * hist(n - 1) + (1.0 - c) * hist(n);
+        sum += w * (k.k[n] * un);
+        mag += w * (k.k[n].cwiseAbs() * un.cwiseAbs());
+      }
+      const Vec6 expected = -dt * sum;
+      const Vec6 got = mem.MemoryLoad(u0, last * dt + c * dt);
+      for (int i = 0; i < 6; ++i)
+        EXPECT_NEAR(got(i), expected(i), kRoundOff * dt * mag(i)) << "coupled " << coupled << " c " << c << " i " << i;
+    }
+  }
+  const RadiationTable t = ReadWamit1(kData + "semisub_jacob2012.1", kOc4);
+  EXPECT_TRUE(RadiationMemory(ComputeRetardationKernel(t, 0.01), t.added_mass_infinite, Vec3::Zero()).decoupled());
+}
+
 }  // namespace
 }  // namespace fps::engine

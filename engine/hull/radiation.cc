@@ -82,6 +82,18 @@ RadiationMemory::RadiationMemory(RetardationKernel kernel, const Mat6& added_mas
   FPS_DEMAND(kernel_.k.size() >= 2 && kernel_.dt_s > 0.0,
              "kernel needs >= 2 samples, has " << kernel_.k.size() << ", dt=" << kernel_.dt_s);
   history_.assign(kernel_.k.size(), Vec6::Zero());
+  decoupled_ = true;
+  for (const Mat6& m : kernel_.k)
+    for (int i = 0; i < 6; ++i)
+      for (int j = 0; j < 6; ++j)
+        if ((i % 2) != (j % 2) && m(i, j) != 0.0) decoupled_ = false;
+  if (decoupled_) {  // the layout of AddDecoupled
+    k_blocks_.reserve(18 * kernel_.k.size());
+    for (const Mat6& m : kernel_.k)
+      for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c)
+          for (int side = 0; side < 2; ++side) k_blocks_.push_back(m(2 * r + side, 2 * c + side));
+  }
 }
 
 double RadiationMemory::StageFraction(double t_s) const {
@@ -133,11 +145,53 @@ void RadiationMemory::AcceptStep(const RigidBodyState& s, double t_s) {
   }
 }
 
+namespace {
+// acc += (K_n h) for a decoupled kernel (RadiationMemory::decoupled), times w on the last lag only
+// (w = 1 elsewhere, and 1 * x = x exactly). kb holds the lag's two 3x3 side blocks interleaved:
+// kb[6 r + 2 c + s] = K_n(2 r + s, 2 c + s), so rows 2r and 2r + 1 (one per side) pair up with the
+// pairs h(2c), h(2c + 1) of h's own layout and the two lanes vectorise. Each row is summed over its
+// side's columns in ascending order, as the dense 6x6 product does, so leaving out the exact-zero
+// cross products changes no value.
+template <bool kWeighted>
+inline void AddDecoupled(const double* __restrict kb, double w, const double* __restrict h,
+                         double* __restrict acc) {
+  for (int r = 0; r < 3; ++r) {
+    const double* k = kb + 6 * r;
+    for (int s = 0; s < 2; ++s) {
+      const double kh = (k[s] * h[s] + k[2 + s] * h[2 + s]) + k[4 + s] * h[4 + s];
+      acc[2 * r + s] += kWeighted ? w * kh : kh;
+    }
+  }
+}
+}  // namespace
+
 void RadiationMemory::UpdateSums(bool shifted_only) {
   const std::size_t size = history_.size();
   const std::size_t n_last = size - 1;  // N
   Vec6 p = Vec6::Zero(), q = Vec6::Zero();
   std::size_t prev = head_;  // index of h_{n-1}
+  if (decoupled_) {
+    // The weights are 1 up to N - 1 and 1/2 at N (trapezoid); the lag loops without a branch.
+    const double* kb = k_blocks_.data() + 18;
+    if (shifted_only) {
+      for (std::size_t n = 1; n < n_last; ++n, kb += 18) {
+        AddDecoupled<false>(kb, 1.0, history_[prev].data(), p.data());
+        prev = prev + 1 == size ? 0 : prev + 1;
+      }
+      AddDecoupled<true>(kb, 0.5, history_[prev].data(), p.data());
+    } else {
+      for (std::size_t n = 1; n <= n_last; ++n, kb += 18) {
+        const std::size_t cur = prev + 1 == size ? 0 : prev + 1;
+        const double w = n == n_last ? 0.5 : 1.0;
+        AddDecoupled<true>(kb, w, history_[prev].data(), p.data());
+        AddDecoupled<true>(kb, w, history_[cur].data(), q.data());
+        prev = cur;
+      }
+    }
+    sum_shifted_ = p;
+    if (!shifted_only) sum_aligned_ = q;
+    return;
+  }
   if (shifted_only) {
     for (std::size_t n = 1; n <= n_last; ++n) {
       const double w = n == n_last ? 0.5 : 1.0;

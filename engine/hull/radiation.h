@@ -74,6 +74,11 @@ class RadiationMemory final : public HullLoadModel {
   // A∞ and without the CG transfer).
   Vec6 MemoryLoad(const Vec6& xdot_O, double t_s) const;
   const RetardationKernel& kernel() const { return kernel_; }
+  // Whether the kernel is port-starboard decoupled: K_ij = 0 at every lag for i, j on different sides
+  // of the partition {surge, heave, pitch} | {sway, roll, yaw} (a hull symmetric about its xz-plane,
+  // as WAMIT writes it: the cross terms are exact zeros). The sums then skip those 18 of the 36
+  // products per lag: half the work, and the same values (each skipped product is an exact zero).
+  bool decoupled() const { return decoupled_; }
 
  private:
   double StageFraction(double t_s) const;
@@ -81,6 +86,10 @@ class RadiationMemory final : public HullLoadModel {
   void UpdateSums(bool shifted_only);
 
   RetardationKernel kernel_;
+  bool decoupled_ = false;
+  // decoupled_: per lag n, the two 3x3 side blocks K_n(2r + s, 2c + s), s = 0 ({surge, heave, pitch})
+  // and 1 ({sway, roll, yaw}), 18 doubles per lag at [18 n + 6 r + 2 c + s].
+  std::vector<double> k_blocks_;
   Mat6 added_mass_inf_;
   Vec3 p_GO_body_;
   std::vector<Vec6> history_;  // ring buffer of N + 1 samples
