@@ -553,5 +553,9 @@ analysis:
   # start from the acceleration extrapolated quadratically: a full 1200 s 63-line WkC run took 169.8 s
   # CPU against 209.0 s without, 6e-8 m RMS apart in surge and <= 1.9e-4 of a tension's std
   # (docs/performance.md §12, §13). StC has no line iterations of its own; there the two would be slower.
+  # The lines' residual test is at 1e-4 of a line's largest nodal weight (5 N on a chain node) instead of
+  # 1e-6 (0.05 N): the 1e-6 test held 76 % of the lines' steps for a second correction whose estimated
+  # displacement error was already ~1e-10 m. Full 1200 s 63-line WkC against 1e-6: 20 % fewer Newton
+  # iterations, 1.4e-7 m RMS apart in surge, <= 1.3e-3 of a tension's std (docs/performance.md §16).
   newton: {max_step_cuts: 4, convergence_test: contraction_estimate,
-           lines: {keep_tangent: true, predictor: quadratic_acceleration}}
+           lines: {keep_tangent: true, predictor: quadratic_acceleration, residual_tolerance: 1.0e-4}}
