@@ -187,12 +187,14 @@ bool LineSolver::Evaluate(const double* d, const double* v, const double* abar, 
   TrussBlock& blk = block_;
   for (int e0 = 0, bk = 0; e0 < ne; e0 += kTrussLanes, ++bk) {
     const int lanes = std::min(kTrussLanes, ne - e0);
-    // The nodes' kinematics (a full block with compile-time lane indices, so that the loop vectorises;
-    // the unused lanes of a partial block repeat its last element).
-    auto pack = [&](auto full) {
+    // The nodes' kinematics: a full block by the vectorised gather; the unused lanes of a partial
+    // block repeat its last element.
+    if (lanes == kTrussLanes) {
+      PackTrussBlockNodes(X, V, A, e0, &blk);
+    } else {
       for (int c = 0; c < 3; ++c)
         for (int l = 0; l < kTrussLanes; ++l) {
-          const int i1 = 3 * (e0 + (full ? l : std::min(l, lanes - 1))) + c, i2 = i1 + 3;
+          const int i1 = 3 * (e0 + std::min(l, lanes - 1)) + c, i2 = i1 + 3;
           blk.x1[c][l] = X[i1];
           blk.x2[c][l] = X[i2];
           blk.v1[c][l] = V[i1];
@@ -200,11 +202,7 @@ bool LineSolver::Evaluate(const double* d, const double* v, const double* abar, 
           blk.a1[c][l] = A[i1];
           blk.a2[c][l] = A[i2];
         }
-    };
-    if (lanes == kTrussLanes)
-      pack(std::true_type{});
-    else
-      pack(std::false_type{});
+    }
     EvaluateTrussBlock(&step_inputs_[bk], &blk, w);
     for (int l = 0; l < lanes; ++l) {
       const int e = e0 + l;

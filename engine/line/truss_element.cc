@@ -402,6 +402,23 @@ template <bool kTangent>
   }
 }
 
+// One array's lanes: n1[c][l] = P[3 l + c], n2[c][l] = P[3 (l + 1) + c] (P at node e0).
+inline void PackNodeLanes(const double* __restrict P, TrussLanes<3>& n1, TrussLanes<3>& n2) {
+  for (int l = 0; l < kTrussLanes; ++l)
+    for (int c = 0; c < 3; ++c) {
+      n1[c][l] = P[3 * l + c];
+      n2[c][l] = P[3 * l + 3 + c];
+    }
+}
+inline void PackBody(const double* X, const double* V, const double* A, int e0, TrussBlock* b) {
+  PackNodeLanes(X + 3 * e0, b->x1, b->x2);
+  PackNodeLanes(V + 3 * e0, b->v1, b->v2);
+  PackNodeLanes(A + 3 * e0, b->a1, b->a2);
+}
+void PackBaseline(const double* X, const double* V, const double* A, int e0, TrussBlock* b) {
+  PackBody(X, V, A, e0, b);
+}
+
 void BlockBaseline(const TrussBlockStepInputs* in, TrussBlock* b, const TangentWeights* w) {
   if (w != nullptr)
     BlockBody<true>(in, b, w);
@@ -415,6 +432,12 @@ void BlockBaseline(const TrussBlockStepInputs* in, TrussBlock* b, const TangentW
     BlockBody<true>(in, b, w);
   else
     BlockBody<false>(in, b, w);
+}
+[[gnu::target("avx2")]] void PackAvx2(const double* X, const double* V, const double* A, int e0, TrussBlock* b) {
+  PackBody(X, V, A, e0, b);
+}
+[[gnu::target("avx512f")]] void PackAvx512(const double* X, const double* V, const double* A, int e0, TrussBlock* b) {
+  PackBody(X, V, A, e0, b);
 }
 [[gnu::target("avx512f")]] void BlockAvx512(const TrussBlockStepInputs* in, TrussBlock* b, const TangentWeights* w) {
   if (w != nullptr)
@@ -438,5 +461,16 @@ void EvaluateTrussBlock(const TrussBlockStepInputs* inputs, TrussBlock* block, c
 }
 
 void EvaluateTrussBlock(TrussBlock* block, const TangentWeights* w) { EvaluateTrussBlock(block, block, w); }
+
+void PackTrussBlockNodes(const double* X, const double* V, const double* A, int e0, TrussBlock* block) {
+#ifdef FPS_TRUSS_X86_VARIANTS
+  switch (ActiveVectorIsa()) {
+    case VectorIsa::kAvx512: return PackAvx512(X, V, A, e0, block);
+    case VectorIsa::kAvx2: return PackAvx2(X, V, A, e0, block);
+    case VectorIsa::kBaseline: break;
+  }
+#endif
+  PackBaseline(X, V, A, e0, block);
+}
 
 }  // namespace fps::engine

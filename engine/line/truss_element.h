@@ -77,6 +77,11 @@ void EvaluateTrussBlock(TrussBlock* block, const TangentWeights* w);
 // The same with the step inputs read from `inputs` instead of the block's own (its
 // TrussBlockStepInputs part is then not read): how LineSolver evaluates, without copying them.
 void EvaluateTrussBlock(const TrussBlockStepInputs* inputs, TrussBlock* block, const TangentWeights* w);
+// The node kinematics of a full block from node-major arrays (node j's vector at [3 j, 3 j + 3)):
+// lane l is the element from node e0 + l to e0 + l + 1, x1[c][l] = X[3 (e0 + l) + c],
+// x2[c][l] = X[3 (e0 + l + 1) + c], and likewise v from V, a from A (reads nodes e0 .. e0 + 8).
+// Plain copies (no arithmetic), compiled for the instruction set EvaluateTrussBlock uses.
+void PackTrussBlockNodes(const double* X, const double* V, const double* A, int e0, TrussBlock* block);
 
 // Evaluates the element's contributions; when tangent != nullptr also its weighted tangent.
 // Drag and fluid inertia use the element-midpoint relative kinematics (mean of the node values),
