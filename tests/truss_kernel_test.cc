@@ -398,6 +398,18 @@ void CheckLineAssembly(bool top_coupled) {
     for (int e = 0; e < ne; ++e) diff += SameBits(solver.tensions()[e], tension[e]) ? 0 : 1;
     EXPECT_EQ(diff, 0) << VectorIsaName(isa) << (top_coupled ? ", top coupled" : "")
                        << ": doubles of the assembled residual, inertia, tangent and tensions differing";
+    // The residual alone (w = nullptr: the vectorised scatter of full blocks), after another state.
+    ASSERT_TRUE(solver.Evaluate(d_other.data(), v_other.data(), a_other.data(), inertia.data(), force.data(), &w));
+    ASSERT_TRUE(solver.Evaluate(d.data(), v.data(), a.data(), inertia.data(), force.data(), nullptr));
+    int diff_r = 0;
+    for (int i = 0; i < ne - 1; ++i) {
+      diff_r += DifferingBits(Vec3(force.segment<3>(3 * i)), g[i + 1]);
+      diff_r += DifferingBits(Vec3(inertia.segment<3>(3 * i)), in[i + 1]);
+    }
+    if (top_coupled) diff_r += DifferingBits(solver.top_g(), g[ne]) + DifferingBits(solver.top_inertia(), in[ne]);
+    for (int e = 0; e < ne; ++e) diff_r += SameBits(solver.tensions()[e], tension[e]) ? 0 : 1;
+    EXPECT_EQ(diff_r, 0) << VectorIsaName(isa) << (top_coupled ? ", top coupled" : "")
+                         << ": doubles of the residual-only assembly differing";
   }
   EXPECT_GT(slack, 0) << "the scattered nodes should leave some cable element slack";
 }

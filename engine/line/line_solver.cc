@@ -204,6 +204,14 @@ bool LineSolver::Evaluate(const double* d, const double* v, const double* abar, 
         }
     }
     EvaluateTrussBlock(&step_inputs_[bk], &blk, w);
+    if (lanes == kTrussLanes && w == nullptr) {  // the residual alone, a full block: vectorised
+      ScatterTrussBlockNodes(&blk, e0, e0 == 0, G, In);
+      for (int l = 0; l < kTrussLanes; ++l) {
+        tension_[e0 + l] = blk.tension[l];
+        max_tension = std::max(max_tension, std::abs(blk.tension[l]));
+      }
+      continue;
+    }
     for (int l = 0; l < lanes; ++l) {
       const int e = e0 + l;
       double* g1 = G + 3 * e;

@@ -418,6 +418,20 @@ inline void PackBody(const double* X, const double* V, const double* A, int e0, 
 void PackBaseline(const double* X, const double* V, const double* A, int e0, TrussBlock* b) {
   PackBody(X, V, A, e0, b);
 }
+// One array's nodes from the lanes' end values n1 (first node) and n2 (second), P at node e0.
+inline void ScatterNodeLanes(const TrussLanes<3>& n1, const TrussLanes<3>& n2, bool first, double* __restrict P) {
+  for (int c = 0; c < 3; ++c) P[c] = first ? 0.0 + n1[c][0] : P[c] + n1[c][0];
+  for (int l = 1; l < kTrussLanes; ++l)
+    for (int c = 0; c < 3; ++c) P[3 * l + c] = (0.0 + n2[c][l - 1]) + n1[c][l];
+  for (int c = 0; c < 3; ++c) P[3 * kTrussLanes + c] = 0.0 + n2[c][kTrussLanes - 1];
+}
+inline void ScatterBody(const TrussBlock* b, int e0, bool first, double* G, double* In) {
+  ScatterNodeLanes(b->g1, b->g2, first, G + 3 * e0);
+  ScatterNodeLanes(b->i1, b->i2, first, In + 3 * e0);
+}
+void ScatterBaseline(const TrussBlock* b, int e0, bool first, double* G, double* In) {
+  ScatterBody(b, e0, first, G, In);
+}
 
 void BlockBaseline(const TrussBlockStepInputs* in, TrussBlock* b, const TangentWeights* w) {
   if (w != nullptr)
@@ -438,6 +452,12 @@ void BlockBaseline(const TrussBlockStepInputs* in, TrussBlock* b, const TangentW
 }
 [[gnu::target("avx512f")]] void PackAvx512(const double* X, const double* V, const double* A, int e0, TrussBlock* b) {
   PackBody(X, V, A, e0, b);
+}
+[[gnu::target("avx2")]] void ScatterAvx2(const TrussBlock* b, int e0, bool first, double* G, double* In) {
+  ScatterBody(b, e0, first, G, In);
+}
+[[gnu::target("avx512f")]] void ScatterAvx512(const TrussBlock* b, int e0, bool first, double* G, double* In) {
+  ScatterBody(b, e0, first, G, In);
 }
 [[gnu::target("avx512f")]] void BlockAvx512(const TrussBlockStepInputs* in, TrussBlock* b, const TangentWeights* w) {
   if (w != nullptr)
@@ -471,6 +491,17 @@ void PackTrussBlockNodes(const double* X, const double* V, const double* A, int 
   }
 #endif
   PackBaseline(X, V, A, e0, block);
+}
+
+void ScatterTrussBlockNodes(const TrussBlock* block, int e0, bool first, double* G, double* In) {
+#ifdef FPS_TRUSS_X86_VARIANTS
+  switch (ActiveVectorIsa()) {
+    case VectorIsa::kAvx512: return ScatterAvx512(block, e0, first, G, In);
+    case VectorIsa::kAvx2: return ScatterAvx2(block, e0, first, G, In);
+    case VectorIsa::kBaseline: break;
+  }
+#endif
+  ScatterBaseline(block, e0, first, G, In);
 }
 
 }  // namespace fps::engine

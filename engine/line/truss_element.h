@@ -82,6 +82,11 @@ void EvaluateTrussBlock(const TrussBlockStepInputs* inputs, TrussBlock* block, c
 // x2[c][l] = X[3 (e0 + l + 1) + c], and likewise v from V, a from A (reads nodes e0 .. e0 + 8).
 // Plain copies (no arithmetic), compiled for the instruction set EvaluateTrussBlock uses.
 void PackTrussBlockNodes(const double* X, const double* V, const double* A, int e0, TrussBlock* block);
+// A full block's nodal residual and inertia added into node-major arrays in element order, as one
+// element at a time would: nodes e0 + 1 .. e0 + 7 get (0.0 + g2 of the element before) + g1 of
+// their own, node e0 + 8 gets 0.0 + g2 of the last lane, node e0 gets += g1 of the first lane (or
+// 0.0 + g1 when first: e0 = 0, nothing written before). Likewise the inertia (i1, i2) into In.
+void ScatterTrussBlockNodes(const TrussBlock* block, int e0, bool first, double* G, double* In);
 
 // Evaluates the element's contributions; when tangent != nullptr also its weighted tangent.
 // Drag and fluid inertia use the element-midpoint relative kinematics (mean of the node values),
