@@ -380,6 +380,9 @@ void CheckLineAssembly(bool top_coupled) {
   }
   for (VectorIsa isa : Isas()) {
     ASSERT_TRUE(SetVectorIsa(isa));
+    // The fluid re-packed on this variant (LineSolver::PackFluid has an AVX2 path); the solver's
+    // positions are x again here (the last Evaluate was at d).
+    solver.UpdateFluid(t);
     // Another state first (positions moved, other rates), with and without the tangent.
     Eigen::VectorXd d_other = d, v_other = 2.0 * v, a_other = -a;
     for (int i = 0; i < n; ++i) d_other(i) += Random(rng, 0.5)(2);

@@ -34,10 +34,7 @@ Vec3 CurrentProfile::Velocity(double z_m) const {
   // First row strictly deeper than d; the one before it is at or above d.
   const std::size_t i1 =
       static_cast<std::size_t>(std::upper_bound(depth_m_.begin(), depth_m_.end(), d) - depth_m_.begin());
-  const std::size_t i0 = i1 - 1;
-  const double s = (d - depth_m_[i0]) / (depth_m_[i1] - depth_m_[i0]);
-  return Vec3(ux_m_s_[i0] + s * (ux_m_s_[i1] - ux_m_s_[i0]),
-              uy_m_s_[i0] + s * (uy_m_s_[i1] - uy_m_s_[i0]), 0.0);
+  return Between(i1, d);
 }
 
 }  // namespace fps::engine

@@ -2,6 +2,8 @@
 // The interface through which structural models see the water: velocity and acceleration of the
 // undisturbed fluid (waves + current) at given points and time. Batched over points so one virtual
 // call serves a whole line. Implementations are immutable after construction and thread-safe.
+#include <cstddef>
+#include <cstdint>
 #include <span>
 
 #include "engine/core/error.h"
@@ -39,6 +41,34 @@ struct WaveState {
   bool eta_known = true;  // false: the point is below the wave zone (wet, no waves)
 };
 
+// The wave parts of n points as structure-of-arrays (KinematicsTimeGrid's fused path, interpolated
+// in time there; FluidField::CompleteKinematicsArrays completes them). Point i's state is
+//   active[i] != 0: WaveState{(u[0][i], u[1][i], u[2][i]), (a[0][i], ...), eta_known[i] ? eta_m[i] : 0,
+//                             eta_known[i] != 0};
+//   active[i] == 0: WaveState{+0, +0, 0, false} (below the wave zone at both grid samples, which are
+//                   then all +0.0, so their interpolation is +0.0: each term h · (+0.0) is ±0.0 and
+//                   the sum from h00 · (+0.0) = +0.0 on, h00 >= 0, stays +0.0); its u, a, eta_m
+//                   entries are not read.
+struct WaveStateArrays {
+  const double* u[3];
+  const double* a[3];
+  const double* eta_m;
+  const std::uint8_t* eta_known;
+  const std::uint8_t* active;
+};
+inline WaveState StateAt(const WaveStateArrays& w, std::size_t i) {
+  WaveState st;
+  if (w.active[i] == 0) {
+    st.eta_known = false;
+    return st;
+  }
+  st.u = Vec3(w.u[0][i], w.u[1][i], w.u[2][i]);
+  st.a = Vec3(w.a[0][i], w.a[1][i], w.a[2][i]);
+  st.eta_known = w.eta_known[i] != 0;
+  st.eta_m = st.eta_known ? w.eta_m[i] : 0.0;
+  return st;
+}
+
 class FluidField {
  public:
   virtual ~FluidField() = default;
@@ -70,6 +100,21 @@ class FluidField {
                                   FieldScale scale, std::span<Vec3> u, std::span<Vec3> a) const {
     (void)p, (void)waves, (void)scale, (void)u, (void)a;
     FPS_DEMAND(false, "this fluid field has no wave samples");
+  }
+  // CompleteKinematics on the states StateAt(w, i), the same bits (this default does exactly that,
+  // one point at a time); for KinematicsTimeGrid::EvaluateFused. segment has p.size() entries of
+  // scratch the caller keeps between calls (any initial value): a field may remember there where
+  // each point was, e.g. Ocean its segment of the current table.
+  virtual void CompleteKinematicsArrays(std::span<const Vec3> p, const WaveStateArrays& w,
+                                        FieldScale scale, std::span<Vec3> u, std::span<Vec3> a,
+                                        std::span<std::uint32_t> segment) const {
+    FPS_DEMAND(u.size() == p.size() && a.size() == p.size() && segment.size() == p.size(),
+               "p=" << p.size() << " u=" << u.size() << " a=" << a.size() << " segment=" << segment.size());
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      const WaveState st = StateAt(w, i);
+      CompleteKinematics(p.subspan(i, 1), std::span<const WaveState>(&st, 1), scale, u.subspan(i, 1),
+                         a.subspan(i, 1));
+    }
   }
 };
 

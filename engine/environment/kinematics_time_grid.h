@@ -50,6 +50,15 @@ class KinematicsTimeGrid {
   void Evaluate(const FluidField& field, std::span<const Vec3> x, std::span<const Vec3> v, double t_s,
                 double ramp_s, bool ramp_current, std::span<Vec3> u, std::span<Vec3> a);
 
+  // The same u, a bits in two passes over structure-of-arrays: the Hermite interpolation as one
+  // vectorised loop per quantity (compiled for baseline, AVX2 and AVX-512F, airy_kernels.h
+  // ActiveVectorIsa: the same IEEE operations per point on each) over the points between the first
+  // and the last one not below the wave zone at both grid times, then
+  // FluidField::CompleteKinematicsArrays (which skips those below). states() is not written (it
+  // keeps the last Evaluate's). LineSolver's per-step path.
+  void EvaluateFused(const FluidField& field, std::span<const Vec3> x, std::span<const Vec3> v,
+                     double t_s, double ramp_s, bool ramp_current, std::span<Vec3> u, std::span<Vec3> a);
+
   // The interval (T_k, T_{k+1}] holding t: k = ceil(t/Δ - kGridSnap) - 1.
   std::int64_t IntervalOf(double t_s) const;
 
@@ -66,10 +75,28 @@ class KinematicsTimeGrid {
   std::span<const WaveState> states() const { return state_; }
   // Number of sampling passes (one per grid time; two after a jump), for tests.
   std::int64_t sample_passes() const { return sample_passes_; }
+  // Points whose two current samples are not both below the wave zone, for tests and diagnostics.
+  std::size_t active_points() const;
 
  private:
+  // The samples as structure-of-arrays: value k of point i at values[k n + i], k in the order of
+  // WaveSample (u, a, du_dt, da_dt by component, eta_m, deta_dt); zero[i] = 1 when the sample is
+  // WaveSample{} below the wave zone (eta_known false, every value +0.0).
+  struct SampleArrays {
+    static constexpr std::size_t kValues = 14;
+    std::vector<double> values;
+    std::vector<std::uint8_t> eta_known, zero;
+  };
   void Sample(const FluidField& field, std::span<const Vec3> p, double t_s, double ramp_s,
               std::vector<WaveSample>* out);
+  // EvaluateFused's interpolation: the 7 rows (u, a, η) of out, n each, at points [begin, end) from
+  // the SampleArrays values s0 (at T_k) and s1 (at T_{k+1}); the ISA variant ActiveVectorIsa says.
+  static void HermiteRows(const double* s0, const double* s1, std::size_t n, std::size_t begin,
+                          std::size_t end, const HermiteWeights& w, double* out);
+  static void ToArrays(const std::vector<WaveSample>& in, SampleArrays* out);
+  // Takes the samples the interval holding t needs (none when it has them) and returns its T_k.
+  double EnterInterval(const FluidField& field, std::span<const Vec3> x, std::span<const Vec3> v,
+                       double t_s, double ramp_s);
 
   double interval_s_;
   std::int64_t k_ = 0;
@@ -78,6 +105,12 @@ class KinematicsTimeGrid {
   std::vector<WaveSample> s0_, s1_;  // samples at T_k and T_{k+1}
   std::vector<Vec3> predicted_;      // X_i for the T_{k+1} samples
   std::vector<WaveState> state_;     // the interpolated wave part at t
+  SampleArrays a0_, a1_;                 // s0_, s1_ as structure-of-arrays (EvaluateFused)
+  std::vector<std::uint8_t> active_;     // !(a0_.zero[i] && a1_.zero[i])
+  std::vector<std::uint8_t> eta_known_;  // a0_.eta_known[i] && a1_.eta_known[i]
+  std::size_t active_begin_ = 0, active_end_ = 0;  // the first active point, one past the last
+  std::vector<double> fused_state_;      // EvaluateFused's u (3 rows), a (3 rows), eta_m, n each
+  std::vector<std::uint32_t> segment_;   // CompleteKinematicsArrays' per-point scratch
 };
 
 }  // namespace fps::engine

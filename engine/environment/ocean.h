@@ -44,6 +44,13 @@ class Ocean final : public FluidField {
                    std::span<WaveSample> out) const override;
   void CompleteKinematics(std::span<const Vec3> p, std::span<const WaveState> waves, FieldScale scale,
                           std::span<Vec3> u, std::span<Vec3> a) const override;
+  // CompleteKinematics on structure-of-arrays states (FluidField::CompleteKinematicsArrays), the
+  // loop invariants hoisted, per point the same operations in the same order; points not w.active
+  // get the current only (u = +0.0 + scale.current · U(z), a = +0) and the current table's segment
+  // is remembered per point in `segment`.
+  void CompleteKinematicsArrays(std::span<const Vec3> p, const WaveStateArrays& w, FieldScale scale,
+                                std::span<Vec3> u, std::span<Vec3> a,
+                                std::span<std::uint32_t> segment) const override;
 
   // Dynamic wave pressure [Pa] at p (AiryWaves::DynamicPressure with the water density), scaled by
   // scale.waves. Uses the thread's cos/sin buffer (ThreadCosSinBuffer): no allocation once warm.

@@ -6,9 +6,13 @@
 #include <cstring>
 #include <limits>
 #include <type_traits>
+#if defined(__x86_64__) && defined(__GNUC__)
+#include <immintrin.h>
+#endif
 
 #include "engine/core/error.h"
 #include "engine/core/ramp.h"
+#include "engine/environment/airy_kernels.h"
 
 namespace fps::engine {
 
@@ -61,13 +65,73 @@ void LineSolver::SetAllowCompression(bool allow) {
   PackElementProperties();
 }
 
+namespace {
+
+#if defined(__x86_64__) && defined(__GNUC__)
+#define FPS_HAVE_X86_VARIANTS 1
+// PackFluid's full block (AVX2): the midpoint values m_j = 0.5 (f_j + f_{j+3}) of four elements,
+// j = 3 e + c, are twelve contiguous doubles (three loads at f and at f + 3), then transposed from
+// (x0 y0 z0 x1 | y1 z1 x2 y2 | z2 x3 y3 z3) into the lanes (x0..x3 | y0..y3 | z0..z3) by blends and
+// permutes (no gathers: slow on this machine's AMD cores); the same operations per value.
+[[gnu::target("avx2")]] inline void PackFourAvx2(const double* f, double* x, double* y, double* z) {
+  const __m256d half = _mm256_set1_pd(0.5);
+  const __m256d a = _mm256_mul_pd(half, _mm256_add_pd(_mm256_loadu_pd(f), _mm256_loadu_pd(f + 3)));
+  const __m256d b = _mm256_mul_pd(half, _mm256_add_pd(_mm256_loadu_pd(f + 4), _mm256_loadu_pd(f + 7)));
+  const __m256d c = _mm256_mul_pd(half, _mm256_add_pd(_mm256_loadu_pd(f + 8), _mm256_loadu_pd(f + 11)));
+  // x: a0 a3 b2 c1; y: a1 b0 b3 c2; z: a2 b1 c0 c3.
+  const __m256d tx = _mm256_blend_pd(_mm256_blend_pd(a, b, 0b0100), c, 0b0010);  // x0 x3 x2 x1
+  const __m256d ty = _mm256_blend_pd(_mm256_blend_pd(a, b, 0b1001), c, 0b0100);  // y1 y0 y3 y2
+  const __m256d tz = _mm256_blend_pd(_mm256_blend_pd(a, b, 0b0010), c, 0b1001);  // z2 z1 z0 z3
+  _mm256_storeu_pd(x, _mm256_permute4x64_pd(tx, 0b01101100));  // lanes 0 3 2 1
+  _mm256_storeu_pd(y, _mm256_permute4x64_pd(ty, 0b10110001));  // lanes 1 0 3 2
+  _mm256_storeu_pd(z, _mm256_permute4x64_pd(tz, 0b11000110));  // lanes 2 1 0 3
+}
+[[gnu::target("avx2")]] void PackFullBlockAvx2(const double* uf, const double* af, TrussBlockStepInputs* in) {
+  static_assert(kTrussLanes % 4 == 0);
+  for (int l = 0; l < kTrussLanes; l += 4) {
+    PackFourAvx2(uf + 3 * l, &in->ufm[0][l], &in->ufm[1][l], &in->ufm[2][l]);
+    PackFourAvx2(af + 3 * l, &in->afm[0][l], &in->afm[1][l], &in->afm[2][l]);
+  }
+}
+#endif
+
+}  // namespace
+
 void LineSolver::PackFluid() {
   const int ne = model_.num_elements();
   const double* uf = uf_[0].data();
   const double* af = af_[0].data();
+#ifdef FPS_HAVE_X86_VARIANTS
+  const bool avx2 = ActiveVectorIsa() != VectorIsa::kBaseline;  // AVX-512F machines have AVX2
+#endif
   for (int b = 0; b < static_cast<int>(step_inputs_.size()); ++b) {
     TrussBlockStepInputs& in = step_inputs_[b];
     const int e0 = b * kTrussLanes, last = std::min(kTrussLanes, ne - e0) - 1;
+#ifdef FPS_HAVE_X86_VARIANTS
+    if (last == kTrussLanes - 1 && avx2) {
+      PackFullBlockAvx2(uf + 3 * e0, af + 3 * e0, &in);
+      continue;
+    }
+#endif
+    if (last == kTrussLanes - 1) {
+      // A full block: the midpoint values m_j = 0.5 (f_j + f_{j+3}) of its elements' components,
+      // j = 3 e + c, are contiguous in uf_, af_ (a loop the compiler vectorises), then moved into
+      // the lanes; the same operations per value as the general loop below.
+      constexpr int kValues = 3 * kTrussLanes;
+      const double* u0 = uf + 3 * e0;
+      const double* a0 = af + 3 * e0;
+      double mu[kValues], ma[kValues];
+      for (int j = 0; j < kValues; ++j) {
+        mu[j] = 0.5 * (u0[j] + u0[j + 3]);
+        ma[j] = 0.5 * (a0[j] + a0[j + 3]);
+      }
+      for (int l = 0; l < kTrussLanes; ++l)
+        for (int c = 0; c < 3; ++c) {
+          in.ufm[c][l] = mu[3 * l + c];
+          in.afm[c][l] = ma[3 * l + c];
+        }
+      continue;
+    }
     for (int c = 0; c < 3; ++c)
       for (int l = 0; l < kTrussLanes; ++l) {
         const int i1 = 3 * (e0 + std::min(l, last)) + c, i2 = i1 + 3;  // unused lanes repeat the last
@@ -136,15 +200,15 @@ void LineSolver::UpdateFluid(double t) {
 
 void LineSolver::PrepareStep(double t_new, const double* d_last, const double* v_last) {
   // Fluid kinematics are frozen over the step, evaluated at the last converged positions at t_{n+1}:
-  // summed now, or interpolated from the time grid's samples (KinematicsTimeGrid; the velocities
-  // v_ predict where the next grid sample is taken).
+  // summed now, or interpolated from the time grid's samples (KinematicsTimeGrid::EvaluateFused,
+  // the bits of Evaluate, vectorised; the velocities v_ predict where the next grid sample is taken).
   for (int i = 0; i < num_unknown_nodes(); ++i) {
     x_[i + 1] = Eigen::Map<const Vec3>(d_last + 3 * i);
     v_[i + 1] = Eigen::Map<const Vec3>(v_last + 3 * i);
   }
   if (!top_free_) x_.back() = top_x_;
   if (grid_) {
-    grid_->Evaluate(*fluid_, x_, v_, t_new, schedule_.ramp_s, schedule_.ramp_current, uf_, af_);
+    grid_->EvaluateFused(*fluid_, x_, v_, t_new, schedule_.ramp_s, schedule_.ramp_current, uf_, af_);
     fluid_packed_ = false;
   } else {
     UpdateFluid(t_new);
