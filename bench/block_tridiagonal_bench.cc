@@ -222,6 +222,79 @@ class BlockTridiagonalLdlt {
 
 // ---- End of baseline copy. ----
 
+// ---- Baseline copy of the B = 3 LU as it was before docs/performance.md §15 (the forward sweep
+// z_i = D_i^{-1} y_i, y_{i+1} = b_{i+1} - lower[i] z_i: two 3x3 products on the chain per block);
+// Factorize uses the engine's block_tridiagonal_detail::LuStep3, which §15 did not change. ----
+class BlockTridiagonalLu3Section11 {
+ public:
+  using Block = Eigen::Matrix3d;
+  static constexpr int kBlockSize = 3;
+
+  void Reserve(int num_blocks) {
+    d_inv_.reserve(num_blocks);
+    lower_.reserve(num_blocks);
+    w_.reserve(num_blocks);
+  }
+
+  bool Factorize(const BlockTridiagonalMatrix<3>& a) {
+    const int n = a.size();
+    d_inv_.resize(n);
+    lower_.resize(n - 1);
+    w_.resize(n - 1);
+    n_ = n;
+    Block pivot = a.diag[0];
+    for (int i = 0; i + 1 < n; ++i) {
+      lower_[i] = a.lower[i];
+      if (!block_tridiagonal_detail::LuStep3(pivot, a.lower[i], a.upper[i], a.diag[i + 1],
+                                             params_.min_pivot_rcond, d_inv_[i], w_[i], pivot))
+        return false;
+    }
+    return block_tridiagonal_detail::InvertPivot<3>(pivot, params_.min_pivot_rcond, d_inv_[n - 1]);
+  }
+
+  void Solve(double* b) const {
+    double y0 = b[0], y1 = b[1], y2 = b[2];
+    for (int i = 0; i + 1 < n_; ++i) {
+      const double* d = d_inv_[i].data();
+      const double* l = lower_[i].data();
+      double* bi = b + 3 * i;
+      const double z0 = d[0] * y0 + d[3] * y1 + d[6] * y2;
+      const double z1 = d[1] * y0 + d[4] * y1 + d[7] * y2;
+      const double z2 = d[2] * y0 + d[5] * y1 + d[8] * y2;
+      bi[0] = z0;
+      bi[1] = z1;
+      bi[2] = z2;
+      y0 = (bi[3] - l[0] * z0) - (l[3] * z1 + l[6] * z2);
+      y1 = (bi[4] - l[1] * z0) - (l[4] * z1 + l[7] * z2);
+      y2 = (bi[5] - l[2] * z0) - (l[5] * z1 + l[8] * z2);
+    }
+    const double* d = d_inv_[n_ - 1].data();
+    double* last = b + 3 * (n_ - 1);
+    double x0 = d[0] * y0 + d[3] * y1 + d[6] * y2;
+    double x1 = d[1] * y0 + d[4] * y1 + d[7] * y2;
+    double x2 = d[2] * y0 + d[5] * y1 + d[8] * y2;
+    last[0] = x0;
+    last[1] = x1;
+    last[2] = x2;
+    for (int i = n_ - 2; i >= 0; --i) {
+      const double* w = w_[i].data();
+      double* bi = b + 3 * i;
+      const double n0 = (bi[0] - w[0] * x0) - (w[3] * x1 + w[6] * x2);
+      const double n1 = (bi[1] - w[1] * x0) - (w[4] * x1 + w[7] * x2);
+      const double n2 = (bi[2] - w[2] * x0) - (w[5] * x1 + w[8] * x2);
+      x0 = bi[0] = n0;
+      x1 = bi[1] = n1;
+      x2 = bi[2] = n2;
+    }
+  }
+
+ private:
+  BlockTridiagonalParams params_;
+  int n_ = 0;
+  std::vector<Block> d_inv_, lower_, w_;
+};
+// ---- End of the §11 copy. ----
+
 }  // namespace reference
 
 namespace {
@@ -293,6 +366,28 @@ void BM_Solve(benchmark::State& state) {
   }
   SetCounters(state, n);
 }
+
+// Factorize alone: what §15 moved from Solve into the factorisation.
+template <class Solver>
+void BM_Factorize(benchmark::State& state) {
+  constexpr int B = Solver::kBlockSize;
+  const int n = static_cast<int>(state.range(0));
+  const BlockTridiagonalMatrix<B> a = MakeDynamicTangent<B>(n);
+  Solver solver;
+  solver.Reserve(n);
+  for (auto _ : state) {
+    const bool ok = solver.Factorize(a);
+    benchmark::DoNotOptimize(ok);
+    benchmark::ClobberMemory();
+  }
+  SetCounters(state, n);
+}
+
+// B = 3 LU, this code against the §11 copy (docs/performance.md §15), pairs next to each other.
+BENCHMARK(BM_Solve<BlockTridiagonalLu<3>>)->Arg(100)->Arg(130)->Arg(1000);
+BENCHMARK(BM_Solve<reference::BlockTridiagonalLu3Section11>)->Arg(100)->Arg(130)->Arg(1000);
+BENCHMARK(BM_Factorize<BlockTridiagonalLu<3>>)->Arg(100)->Arg(130);
+BENCHMARK(BM_Factorize<reference::BlockTridiagonalLu3Section11>)->Arg(100)->Arg(130);
 
 // New and reference registered next to each other, so that each pair runs within seconds.
 #define FPS_BTD_BENCH(B)                                                                          \

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 
 #include "engine/core/error.h"
@@ -132,17 +133,122 @@ NewmarkParams NewmarkParams::FromSpec(const IntegratorSpec& s) {
   return {};
 }
 
+namespace {
+
+// ArrayNorms' pass over the complete groups of four [0, n4), per lane l = j mod 4 (lanes 0, 1 in one
+// 2-wide vector, 2, 3 in another: GCC vector extensions, i.e. one SSE2 register each, which every
+// x86-64 has; each lane operation is one IEEE operation, so the bits do not depend on how the
+// compiler maps them): the partial sum of squares sq[l], the largest |r| mx[l], and with kIncrement
+// the largest |dx| mi[l] and the sum of |dx| ds[l] (only to detect a NaN: a sum of terms >= 0 is NaN
+// exactly when a term is). The maxima are selects a > m ? a : m (maxpd), which drop a NaN; the sums
+// of squares and of |dx| catch it.
+using Pair = double __attribute__((vector_size(2 * sizeof(double))));
+using PairMask = long long __attribute__((vector_size(2 * sizeof(double))));
+static_assert(sizeof(long long) == sizeof(double));
+constexpr long long kMagnitudeBits = 0x7fffffffffffffffLL;  // all but the sign bit
+
+// One pair of lanes at r (and dx); the state is passed by reference (a vector passed by value is
+// what GCC's -Wpsabi warns about).
+template <bool kIncrement>
+[[gnu::always_inline]] inline void NormPair(const double* r, const double* dx, Pair& sq, Pair& mx,
+                                            Pair& mi, Pair& ds) {
+  Pair x;
+  std::memcpy(&x, r, sizeof x);
+  const Pair a = (Pair)((PairMask)x & kMagnitudeBits);
+  sq += x * x;
+  mx = a > mx ? a : mx;
+  if constexpr (kIncrement) {
+    Pair y;
+    std::memcpy(&y, dx, sizeof y);
+    const Pair e = (Pair)((PairMask)y & kMagnitudeBits);
+    mi = e > mi ? e : mi;
+    ds += e;
+  }
+}
+
+template <bool kIncrement>
+void NormLanes(const double* __restrict r, const double* __restrict dx, int n4, double* __restrict sq_out,
+               double* __restrict mx_out, double* __restrict mi_out, double* __restrict ds_out) {
+  Pair sq0 = {0.0, 0.0}, sq1 = {0.0, 0.0}, mx0 = {0.0, 0.0}, mx1 = {0.0, 0.0};
+  Pair mi0 = {0.0, 0.0}, mi1 = {0.0, 0.0}, ds0 = {0.0, 0.0}, ds1 = {0.0, 0.0};
+  for (int j0 = 0; j0 < n4; j0 += 4) {
+    NormPair<kIncrement>(r + j0, kIncrement ? dx + j0 : nullptr, sq0, mx0, mi0, ds0);
+    NormPair<kIncrement>(r + j0 + 2, kIncrement ? dx + j0 + 2 : nullptr, sq1, mx1, mi1, ds1);
+  }
+  for (int l = 0; l < 2; ++l) {
+    sq_out[l] = sq0[l], sq_out[l + 2] = sq1[l];
+    mx_out[l] = mx0[l], mx_out[l + 2] = mx1[l];
+    mi_out[l] = mi0[l], mi_out[l + 2] = mi1[l];
+    ds_out[l] = ds0[l], ds_out[l + 2] = ds1[l];
+  }
+}
+
+}  // namespace
+
+NewtonNorms ArrayNorms(const double* r, const double* dx, int n) {
+  NewtonNorms out;
+  if (n == 0) return out;  // all zero
+  const int n4 = n - n % 4;
+  double sq[4], mx[4], mi[4], ds[4];
+  if (dx != nullptr)
+    NormLanes<true>(r, dx, n4, sq, mx, mi, ds);
+  else
+    NormLanes<false>(r, dx, n4, sq, mx, mi, ds);
+  // The sum of squares in the order of the header (Eigen's SSE2 order).
+  double t0 = sq[0] + sq[2], t1 = sq[1] + sq[3];
+  int k = n4;
+  if (n - n4 >= 2) {
+    t0 += r[k] * r[k];
+    t1 += r[k + 1] * r[k + 1];
+    k += 2;
+  }
+  double ss = t0 + t1;
+  if (k < n) ss += r[k] * r[k];
+  out.residual_l2 = std::sqrt(ss);
+  // A NaN entry, and only a NaN entry, makes the sum of squares NaN (its terms are >= 0 or +inf):
+  // then the max-norm is NaN, so that a NaN residual always reaches Step's non-finite test (it could
+  // otherwise pass the convergence test), and the worst DOF is the first NaN (rare: a plain scan).
+  if (std::isnan(ss)) {
+    int j = 0;
+    while (!std::isnan(r[j])) ++j;
+    out.residual_max = ss;
+    out.worst_dof = j;
+  } else {
+    // The max-norm (exact in any order), then its first index: only entries equal to it qualify.
+    double m = std::max(std::max(mx[0], mx[1]), std::max(mx[2], mx[3]));
+    for (int j = n4; j < n; ++j) m = std::max(m, std::abs(r[j]));
+    out.residual_max = m;
+    // Its first index: the first entry equal to m in each lane whose maximum is m (usually one; a
+    // quarter of the entries each), the smallest of those; the tail only if no lane has m.
+    int worst = n;
+    for (int l = 0; l < 4; ++l) {
+      if (mx[l] != m) continue;
+      for (int j = l; j < n4 && j < worst; j += 4) {
+        if (std::abs(r[j]) == m) {
+          worst = j;
+          break;
+        }
+      }
+    }
+    for (int j = n4; j < n && worst == n; ++j)
+      if (std::abs(r[j]) == m) worst = j;
+    out.worst_dof = worst;
+  }
+  if (dx != nullptr) {
+    double m = std::max(std::max(mi[0], mi[1]), std::max(mi[2], mi[3]));
+    double sum = (ds[0] + ds[1]) + (ds[2] + ds[3]);
+    for (int j = n4; j < n; ++j) {
+      m = std::max(m, std::abs(dx[j]));
+      sum += std::abs(dx[j]);
+    }
+    out.increment_max = std::isnan(sum) ? sum : m;
+  }
+  return out;
+}
+
 NewtonNorms NewmarkSystem::Norms(const Eigen::VectorXd& r, const Eigen::VectorXd* dx) {
-  NewtonNorms n;
-  n.residual_l2 = r.norm();
-  Eigen::Index worst = 0;
-  n.residual_max = r.size() ? r.cwiseAbs().maxCoeff(&worst) : 0.0;
-  // maxCoeff passes over a NaN after entry 0; the 2-norm does not, and a NaN residual must reach
-  // Step's non-finite test (it could otherwise pass the convergence test).
-  if (std::isnan(n.residual_l2)) n.residual_max = n.residual_l2;
-  n.worst_dof = static_cast<int>(worst);
-  if (dx != nullptr) n.increment_max = dx->size() ? dx->cwiseAbs().maxCoeff() : 0.0;
-  return n;
+  FPS_DEMAND(dx == nullptr || dx->size() == r.size(), "r " << r.size() << " dx " << dx->size());
+  return ArrayNorms(r.data(), dx != nullptr ? dx->data() : nullptr, static_cast<int>(r.size()));
 }
 
 const char* ToString(StepResult::Status s) {
@@ -195,7 +301,7 @@ StepResult NewmarkIntegrator::Step(double dt) {
   // The vector work is fused into a few explicit loops (one per stage below), each doing per entry
   // exactly the floating-point operations, in the same order, of the Eigen expressions it replaced
   // (the build uses -ffp-contract=off), so the result has the same bits; the norms stay the
-  // system's (NewmarkSystem::Norms: Eigen's 2-norm sums in a blocked order that is part of the
+  // system's (NewmarkSystem::Norms: ArrayNorms' 2-norm sums in a fixed order that is part of the
   // result). The start-of-step state is kept by
   // swapping buffers (O(1), no allocation) instead of copying: dn_ ... gn_ hold d_n ... G_n during
   // the step, and a failed step swaps them back.

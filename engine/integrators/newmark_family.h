@@ -47,6 +47,20 @@ struct NewtonNorms {
   int worst_dof = 0;
 };
 
+// Newton's norms of r[0..n) and (when dx is not null) dx[0..n), the default NewmarkSystem::Norms:
+//   residual_l2 = sqrt(sum_k r_k^2), the sum in a fixed order that does not depend on the instruction
+//     set: four partial sums s_l = sum_{j} r_{4j+l}^2 over the complete groups of four (each in index
+//     order), then t_0 = s_0 + s_2, t_1 = s_1 + s_3, a remaining pair added as t_0 += r_m^2,
+//     t_1 += r_{m+1}^2, sum = t_0 + t_1, and a last odd entry added to it. (This is the order of
+//     Eigen 3.4's norm() on an aligned VectorXd with 2-wide SSE2 packets, the previous default, so
+//     the baseline build gives the same bits as before; written out, it also holds for other ISAs.)
+//   residual_max = max_k |r_k| and worst_dof its first index on ties; a NaN anywhere makes
+//     residual_l2 and residual_max NaN and worst_dof the first NaN's index (0 for n = 0);
+//   increment_max = max_k |dx_k| (NaN when any dx_k is NaN; 0 when dx is null or n = 0).
+// One vectorised pass over r and dx (four lanes of partial sums and maxima), then a scan of the
+// lane(s) holding the maximum for its first index.
+NewtonNorms ArrayNorms(const double* r, const double* dx, int n);
+
 // What the driver needs from a system with n unknown DOFs d (and prescribed boundary motion it
 // handles itself). All arrays have length num_dofs().
 class NewmarkSystem {
@@ -66,8 +80,8 @@ class NewmarkSystem {
   virtual double ReferenceForce() const = 0;
   // Called after a step converged (the last Evaluate was at the converged state).
   virtual void AcceptStep() {}
-  // Newton's norms of r and (when not null) dx. Default: over the arrays (Eigen's norm() and
-  // maxCoeff(), first index on ties). A system split over processes reduces them over all of its
+  // Newton's norms of r and (when not null) dx. Default: over the arrays (ArrayNorms: first index
+  // on ties, NaN propagated). A system split over processes reduces them over all of its
   // parts, so that every part takes the same decisions (StrongCoupling with an StcReduction).
   virtual NewtonNorms Norms(const Eigen::VectorXd& r, const Eigen::VectorXd* dx);
   // Whether every entry of x is finite (on every part of a split system).

@@ -15,16 +15,21 @@
 //   W_i     = D_i^{-1} upper[i]
 //   D_{i+1} = diag[i+1] - lower[i] W_i                       i = 0 .. n-2
 //
-// B = 3 (truss lines): the multipliers lower[i] D_i^{-1} are never formed (that would be a third
-// B x B x B product per block); the forward sweep applies D_i^{-1} and lower[i] one after the other
-// instead, and stores z_i = D_i^{-1} y_i in place of y_i, so that the backward sweep is one
-// matrix-vector product:
+// B = 3 (truss lines): the multipliers lower[i] D_i^{-1} are not formed. Instead the factorisation
+// stores, next to W_i, M_i = D_i^{-1} lower[i-1] (i = 1 .. n-2; a third B x B x B product per block,
+// but off the factorisation's chain D_i -> D_{i+1}, which does not need it), and the forward sweep
+// computes z_i = D_i^{-1} y_i directly:
 //
-//   forward:   y_0 = b_0;   z_i = D_i^{-1} y_i,   y_{i+1} = b_{i+1} - lower[i] z_i   i = 0 .. n-2
+//   forward:   z_0 = D_0^{-1} b_0;   z_i = D_i^{-1} b_i - M_i z_{i-1}              i = 1 .. n-2
+//              g = y_{n-1} = b_{n-1} - lower[n-2] z_{n-2}
 //              (blocks 0..n-2 of b end up holding z_i, the last block holds y_{n-1})
 //   backward:  x_{n-1} = D_{n-1}^{-1} y_{n-1},   x_i = z_i - W_i x_{i+1}             i = n-2 .. 0
 //
-// (y is the solution of L y = b, and x_i = D_i^{-1} (y_i - upper[i] x_{i+1}) = z_i - W_i x_{i+1}.)
+// (y is the solution of L y = b, y_i = b_i - lower[i-1] z_{i-1}, so z_i = D_i^{-1} y_i =
+// D_i^{-1} b_i - M_i z_{i-1}; and x_i = D_i^{-1} (y_i - upper[i] x_{i+1}) = z_i - W_i x_{i+1}.)
+// Each sweep carries one 3x3 matrix-vector product from block to block: D_i^{-1} b_i does not depend
+// on the previous block and runs ahead of the chain (docs/performance.md §15; before, the forward
+// chain was z_i = D_i^{-1} y_i followed by y_{i+1} = b_{i+1} - lower[i] z_i, two products).
 // Other B (B = 6 frame lines) keep L_i = lower[i] D_i^{-1}, y_{i+1} = b_{i+1} - L_i y_i and
 // x_i = D_i^{-1} y_i - W_i x_{i+1}: there the saved 6x6x6 product did not pay against the longer
 // dependency chain of the forward sweep (docs/performance.md §11), and frame lines stay bit-identical.
@@ -282,14 +287,18 @@ class BlockTridiagonalLu {
       // The running pivot is a local so that it can stay in registers from step to step.
       Block pivot = a.diag[0];
       for (int i = 0; i + 1 < n; ++i) {
-        lower_[i] = a.lower[i];  // a copy: the factorisation stays valid if A is reassembled
         if (!block_tridiagonal_detail::LuStep3(pivot, a.lower[i], a.upper[i], a.diag[i + 1],
                                                params_.min_pivot_rcond, d_inv_[i], w_[i], pivot)) {
           last_pivot_ = pivot;
           failed_block_ = i;
           return false;
         }
+        // M_i = D_i^{-1} lower[i-1] (stored at lower_[i-1]); not on the chain D_i -> D_{i+1}.
+        if (i > 0) lower_[i - 1].noalias() = d_inv_[i] * a.lower[i - 1];
       }
+      // A copy (the factorisation stays valid if A is reassembled): ForwardSubstitute's last block
+      // is y_{n-1} = b_{n-1} - lower[n-2] z_{n-2}, which needs no D_{n-1}^{-1}.
+      if (n > 1) lower_[n - 2] = a.lower[n - 2];
       last_pivot_ = pivot;
     } else {
       last_pivot_ = a.diag[0];
@@ -326,27 +335,37 @@ class BlockTridiagonalLu {
   // BackSubstituteFromLast only).
   void ForwardSubstitute(double* b) const {
     if constexpr (B == 3) {
-      // Written out so that y stays in registers between blocks; the sums are associated as
-      // (b - l0 z0) - (l1 z1 + l2 z2) to shorten the dependency chain from block to block.
-      double y0 = b[0], y1 = b[1], y2 = b[2];
-      for (int i = 0; i + 1 < n_; ++i) {
-        const double* d = d_inv_[i].data();  // column-major: D^{-1}(r,c) = d[r + 3c]
-        const double* l = lower_[i].data();
+      // Written out so that z stays in registers between blocks. c = D_i^{-1} b_i does not depend on
+      // z_{i-1}, so only M_i z_{i-1} is on the chain from block to block, associated as
+      // (c - m0 z0) - (m1 z1 + m2 z2) (m_k = column k): one multiplication and two additions deep.
+      if (n_ == 1) return;  // g = b_0
+      const double* d = d_inv_[0].data();  // column-major: D^{-1}(r,c) = d[r + 3c]
+      double z0 = d[0] * b[0] + d[3] * b[1] + d[6] * b[2];
+      double z1 = d[1] * b[0] + d[4] * b[1] + d[7] * b[2];
+      double z2 = d[2] * b[0] + d[5] * b[1] + d[8] * b[2];
+      b[0] = z0;
+      b[1] = z1;
+      b[2] = z2;
+      for (int i = 1; i + 1 < n_; ++i) {
+        d = d_inv_[i].data();
+        const double* m = lower_[i - 1].data();  // M_i = D_i^{-1} lower[i-1]
         double* bi = b + 3 * i;
-        const double z0 = d[0] * y0 + d[3] * y1 + d[6] * y2;
-        const double z1 = d[1] * y0 + d[4] * y1 + d[7] * y2;
-        const double z2 = d[2] * y0 + d[5] * y1 + d[8] * y2;
-        bi[0] = z0;
-        bi[1] = z1;
-        bi[2] = z2;
-        y0 = (bi[3] - l[0] * z0) - (l[3] * z1 + l[6] * z2);
-        y1 = (bi[4] - l[1] * z0) - (l[4] * z1 + l[7] * z2);
-        y2 = (bi[5] - l[2] * z0) - (l[5] * z1 + l[8] * z2);
+        const double c0 = d[0] * bi[0] + d[3] * bi[1] + d[6] * bi[2];
+        const double c1 = d[1] * bi[0] + d[4] * bi[1] + d[7] * bi[2];
+        const double c2 = d[2] * bi[0] + d[5] * bi[1] + d[8] * bi[2];
+        const double n0 = (c0 - m[0] * z0) - (m[3] * z1 + m[6] * z2);
+        const double n1 = (c1 - m[1] * z0) - (m[4] * z1 + m[7] * z2);
+        const double n2 = (c2 - m[2] * z0) - (m[5] * z1 + m[8] * z2);
+        z0 = bi[0] = n0;
+        z1 = bi[1] = n1;
+        z2 = bi[2] = n2;
       }
+      // g = y_{n-1} = b_{n-1} - lower[n-2] z_{n-2}.
+      const double* l = lower_[n_ - 2].data();
       double* last = b + 3 * (n_ - 1);
-      last[0] = y0;
-      last[1] = y1;
-      last[2] = y2;
+      last[0] = (last[0] - l[0] * z0) - (l[3] * z1 + l[6] * z2);
+      last[1] = (last[1] - l[1] * z0) - (l[4] * z1 + l[7] * z2);
+      last[2] = (last[2] - l[2] * z0) - (l[5] * z1 + l[8] * z2);
     } else {
       for (int i = 0; i + 1 < n_; ++i) {  // y_{i+1} = b_{i+1} - L_i y_i
         Eigen::Map<Vec>(b + B * (i + 1)).noalias() -= lower_[i] * Eigen::Map<const Vec>(b + B * i);
@@ -397,7 +416,9 @@ class BlockTridiagonalLu {
   int n_ = 0;
   int failed_block_ = -1;
   std::vector<Block> d_inv_;  // D_i^{-1}, i in [0, n)
-  std::vector<Block> lower_;  // B = 3: a copy of A(i+1, i); B != 3: L_i = lower[i] D_i^{-1}
+  // B = 3: lower_[i] = M_{i+1} = D_{i+1}^{-1} A(i+1, i) for i in [0, n-2), lower_[n-2] = a copy of
+  // A(n-1, n-2); B != 3: L_i = lower[i] D_i^{-1}.
+  std::vector<Block> lower_;
   std::vector<Block> w_;      // W_i = D_i^{-1} upper[i]
   Block last_pivot_ = Block::Zero();
 };
