@@ -201,5 +201,8 @@ analysis:
   # 1e-6 (0.05 N): the 1e-6 test held 76 % of the lines' steps for a second correction whose estimated
   # displacement error was already ~1e-10 m. Full 1200 s 63-line WkC against 1e-6: 20 % fewer Newton
   # iterations, 1.4e-7 m RMS apart in surge, <= 1.3e-3 of a tension's std (docs/performance.md §16).
-  newton: {max_step_cuts: 4, convergence_test: contraction_estimate,
+  # Strong coupling's residual test (the whole coupled system, against the largest of the lines' reference
+  # loads) likewise at 1e-4: 30 s of StC-condensed took 2.61 iterations a step instead of 3.17, surge 3e-8 m
+  # RMS and tensions <= 2.7e-5 of their std apart (docs/performance.md §20).
+  newton: {max_step_cuts: 4, convergence_test: contraction_estimate, residual_tolerance: 1.0e-4,
            lines: {keep_tangent: true, predictor: quadratic_acceleration, residual_tolerance: 1.0e-4}}
