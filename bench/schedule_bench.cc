@@ -237,14 +237,15 @@ double WakeSeconds() {
   return (w != nullptr && *w != '\0' ? std::atof(w) : 6.0) * 1e-6;
 }
 
-// The case study's hull members (MorisonHull) run each of their four evaluations per WkC step as a
+// The case study's hull members (MorisonHull) run three of their four evaluations per WkC step as a
 // parallel phase of FloatingSystem::kHullStripChunks chunks (the recorded profile has them: the
-// phases whose size is not the number of lines). What-if (not implemented in the engine;
-// bench/README.md): the strips' fluid kinematics of a step evaluated once per distinct stage time
-// (t, t + h/2, t + h) at the start-of-step pose, as tasks inside the PREVIOUS step's line phase (it
-// knows that pose) — an approximation (the strips' kinematics frozen over the step, as the lines'
-// are): the recorded chunks of three of the four hull phases move into the line phase, the hull
-// phases and their overheads go, their serial gaps (the RK4's other work) stay serial.
+// phases whose size is not the number of lines); the first stage's runs inside the previous step's
+// line phase already (WeakCoupling::SetLookahead, exact). What-if (not implemented in the engine;
+// bench/README.md): the other three stages' strip kinematics evaluated at the start-of-step pose, as
+// tasks inside the PREVIOUS step's line phase (it knows that pose) — an approximation (the strips'
+// kinematics frozen over the step, as the lines' are): the recorded chunks of up to three hull
+// phases move into the line phase, the hull phases and their overheads go, their serial gaps (the
+// RK4's other work) stay serial.
 tasks::StepProfile HullOverlappedWhatIf(const tasks::StepProfile& typical, int lines) {
   tasks::StepProfile p;
   p.serial_after_s = typical.serial_after_s;

@@ -4,7 +4,8 @@
 //     BodyPointVelocity, which rebuild it per point;
 //   - RadiationMemory: per accepted step only Σ K_n h_{n-1} is summed, Σ K_n h_n being the previous
 //     one shifted; against the full re-summation of both;
-//   - LoadCache (wave excitation and drift): repeated stage times served from the memo;
+//   - LoadCache (wave excitation and drift): repeated stage times served from the memo, and the next
+//     step's stage times computed ahead (HullLoadModel::Prefetch) inside the line phase;
 //   - MorisonHull: fluid kinematics requested at the wet points only.
 // Each test compares raw bits (or, for the Morison points, which points are asked for).
 #include <gtest/gtest.h>
@@ -129,6 +130,42 @@ TEST(LoadCache, RungeKuttaStagesEvaluateTwicePerStep) {
   }
   EXPECT_EQ(diff, 0);
   EXPECT_EQ(calls, 1 + 2 * 100);
+}
+
+// Weak coupling asks ahead, inside the line phase, for the next step's two new stage times
+// (t_{n+1} + dt/2, t_{n+1} + dt; HullLoadModel::Prefetch): then every RK4 stage time is a hit, the
+// function runs only in the prefetches (serial RK4 left with none), and the values are its own bits.
+// A two-entry memo would have evicted t_{n+1} itself and this step's t + dt/2 by then: the count
+// below would be 1 + 3 per step.
+TEST(LoadCache, PrefetchedStageTimesAreAllHits) {
+  LoadCache cache;
+  int calls = 0;
+  auto g = [](double t) {
+    Vec6 v;
+    for (int i = 0; i < 6; ++i) v(i) = std::cos((i + 1) * t) * 1e5;
+    return v;
+  };
+  auto f = [&](double t) {
+    ++calls;
+    return g(t);
+  };
+  const double dt = 0.01, h2 = 0.5 * dt;
+  constexpr int kSteps = 100;
+  double t = 0.0;
+  int diff = 0, calls_in_rk4 = 0;
+  for (int step = 0; step < kSteps; ++step) {
+    const int before = calls;
+    // Rk4Step's stage times, formed as it forms them.
+    for (const double ts : {t, t + h2, t + h2, t + dt}) diff += DifferingBits(cache.Get(ts, f), g(ts));
+    if (step > 0) calls_in_rk4 += calls - before;
+    const double t_new = t + dt;
+    cache.Get(t_new + 0.5 * dt, f);  // WeakCoupling::Step's prefetch
+    cache.Get(t_new + dt, f);
+    t = t_new;
+  }
+  EXPECT_EQ(diff, 0);
+  EXPECT_EQ(calls_in_rk4, 0) << "stage evaluations after the first step that missed the memo";
+  EXPECT_EQ(calls, 3 + 2 * kSteps);  // the first step's t, t + h/2, t + h; then two prefetches a step
 }
 
 // A field that records the points it is asked for (still water otherwise).

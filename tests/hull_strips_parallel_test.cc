@@ -8,11 +8,13 @@
 #include <gtest/gtest.h>
 
 #include <bit>
+#include <cmath>
 #include <cstdint>
 #include <memory>
 #include <random>
 #include <vector>
 
+#include "engine/core/ramp.h"
 #include "engine/coupling/floating_system.h"
 #include "engine/hull/morison_hull.h"
 #include "engine/io/scenario_loader.h"
@@ -133,6 +135,112 @@ TEST(MorisonHullStrips, NoAllocationPerEvaluation) {
   }
 }
 
+// Doubles that differ between two coupled systems: the hull state, every line's nodes and top force.
+int DifferingRunDoubles(const FloatingSystem& p, const FloatingSystem& q) {
+  const RigidBodyState a = p.hull_state(), b = q.hull_state();
+  int d = DifferingDoubles(a.position, b.position) + DifferingDoubles(a.euler, b.euler) +
+          DifferingDoubles(a.velocity, b.velocity) + DifferingDoubles(a.omega, b.omega);
+  for (int i = 0; i < p.num_lines(); ++i) {
+    for (std::size_t j = 0; j < p.line_positions(i).size(); ++j)
+      d += DifferingDoubles(p.line_positions(i)[j], q.line_positions(i)[j]);
+    d += DifferingDoubles(p.line_top_force(i), q.line_top_force(i));
+  }
+  return d;
+}
+
+// The look-ahead (MorisonHull::BeginAhead / AheadChunk, weak coupling's next first RK4 stage in the
+// line phase) is the evaluation Add would make: over 60 RK4 steps of a moving hull on the time grid
+// (0.1 s, so intervals are entered and samples taken inside look-ahead chunks), a hull that looks
+// ahead for every step's first stage gives every Add the bits of one that does not. Its chunks run
+// in reverse order; every fifth step a hydrostatics query, and every seventh an Add at another pose,
+// comes between the look-ahead and its Add (both drop it: that Add evaluates afresh). A skipped
+// chunk is caught.
+TEST(MorisonHullStrips, LookAheadGivesTheBitsOfTheEvaluation) {
+  SerialRunner setup;
+  FloatingSystem sys(CaseStudy8(), &setup);
+  const MorisonHull& built = *sys.hull_build().members;
+  const std::vector<HullMemberSpec> members(built.members().begin(), built.members().end());
+  constexpr double kRamp = 20.0, kDt = 0.01;
+  constexpr int kChunks = 8;
+  SerialRunner serial;
+  MorisonHull plain(members, built.rho_kg_m3(), built.g_m_s2(), &sys.fluid(), MorisonParts::kAll);
+  MorisonHull ahead(members, built.rho_kg_m3(), built.g_m_s2(), &sys.fluid(), MorisonParts::kAll);
+  MorisonHull other(members, built.rho_kg_m3(), built.g_m_s2(), &sys.fluid(), MorisonParts::kAll);
+  for (MorisonHull* h : {&plain, &ahead, &other}) {
+    h->SetRunner(&serial, kChunks);
+    h->EnableTimeGrid(0.1, kRamp);
+  }
+  auto pose = [](double t) {
+    RigidBodyState s;
+    s.position = Vec3(3.0 * std::sin(0.3 * t), 1.0 * std::cos(0.2 * t), 1.5 * std::sin(0.9 * t));
+    s.euler = Vec3(0.05 * std::sin(0.7 * t), 0.04 * std::cos(0.5 * t), 0.1 * std::sin(0.1 * t));
+    s.velocity = Vec3(0.9 * std::cos(0.3 * t), -0.2 * std::sin(0.2 * t), 1.35 * std::cos(0.9 * t));
+    s.omega = Vec3(0.035 * std::cos(0.7 * t), -0.02 * std::sin(0.5 * t), 0.01 * std::cos(0.1 * t));
+    return s;
+  };
+  auto context = [&](double t) {
+    LoadContext c;
+    c.t_s = t;
+    c.scale.waves = c.scale.current = Ramp(t, kRamp).r;
+    return c;
+  };
+  int differing = 0, adds = 0;
+  double t = 30.0;  // past the ramp
+  for (int step = 0; step < 60; ++step) {
+    const RigidBodyState s0 = pose(t);
+    if (step > 0) {
+      // What WeakCoupling::Step does after the previous step's RK4: the next first stage ahead.
+      ahead.BeginAhead(s0, context(t));
+      for (int c = kChunks - 1; c >= 0; --c) ahead.AheadChunk(c);
+      if (step % 5 == 0) (void)ahead.Hydrostatics(s0, context(t));
+      if (step % 7 == 0) {
+        HullLoads scratch;
+        ahead.Add(pose(t + 1.0), context(t), scratch);
+      }
+    }
+    const double h2 = 0.5 * kDt;
+    const double times[] = {t, t + h2, t + h2, t + kDt};
+    for (int k = 0; k < 4; ++k) {
+      // Stage poses: s0 at the first, perturbed like RK4's trial states at the others.
+      const RigidBodyState s = k == 0 ? s0 : pose(times[k] + 1e-4 * k);
+      HullLoads a, b;
+      plain.Add(s, context(times[k]), a);
+      ahead.Add(s, context(times[k]), b);
+      differing += DifferingDoubles(a, b);
+      ++adds;
+    }
+    t = t + kDt;
+  }
+  EXPECT_EQ(differing, 0) << "over " << adds << " evaluations";
+  EXPECT_GT(plain.grid_sample_passes(), 5);  // intervals were entered (some inside look-ahead chunks)
+  // A look-ahead whose chunks did not all run is refused at its Add.
+  other.BeginAhead(pose(t), context(t));
+  for (int c = 0; c < kChunks - 1; ++c) other.AheadChunk(c);
+  HullLoads loads;
+  EXPECT_THROW(other.Add(pose(t), context(t), loads), std::logic_error);
+}
+
+// The same through the weak coupling: 30 steps of the 8-line case study with and without the
+// look-ahead (WeakCoupling::SetLookahead(nullptr): the members' four stages as phases of their own),
+// on the graph runner at 2 threads: the hull state and every line's nodes and top force the same
+// bits.
+TEST(MorisonHullStrips, WeakCouplingLookAheadLeavesTheRunBitForBit) {
+  Scenario sc = CaseStudy8();
+  sc.analysis.coupling.kind = CouplingKind::kWkc;
+  tasks::GraphRunner graph(8, 2);
+  FloatingSystem with(sc, &graph), without(sc, &graph);
+  with.StartDynamics();
+  without.StartDynamics();
+  ASSERT_NE(without.weak(), nullptr);
+  without.weak()->SetLookahead(nullptr);
+  for (int k = 0; k < 30; ++k) {
+    ASSERT_TRUE(with.Step(sc.analysis.dt_s).ok);
+    ASSERT_TRUE(without.Step(sc.analysis.dt_s).ok);
+  }
+  EXPECT_EQ(DifferingRunDoubles(with, without), 0);
+  EXPECT_GT(with.hull_state().velocity.norm(), 0.0);
+}
+
 // Whole coupled steps: the 8-line case study from the catenary (hull strips in 8 chunks, one per
 // line), 30 steps, on the serial runner and on the graph runner at 1, 2 and 3 threads: the hull
 // state and every line's nodes and top force the same bits.
@@ -149,15 +257,7 @@ void ExpectSameRunsForEveryThreadCount(CouplingKind coupling, int steps) {
     FloatingSystem sys(sc, &graph);
     sys.StartDynamics();
     for (int k = 0; k < steps; ++k) ASSERT_TRUE(sys.Step(sc.analysis.dt_s).ok);
-    const RigidBodyState a = ref.hull_state(), b = sys.hull_state();
-    int d = DifferingDoubles(a.position, b.position) + DifferingDoubles(a.euler, b.euler) +
-            DifferingDoubles(a.velocity, b.velocity) + DifferingDoubles(a.omega, b.omega);
-    for (int i = 0; i < ref.num_lines(); ++i) {
-      for (std::size_t j = 0; j < ref.line_positions(i).size(); ++j)
-        d += DifferingDoubles(ref.line_positions(i)[j], sys.line_positions(i)[j]);
-      d += DifferingDoubles(ref.line_top_force(i), sys.line_top_force(i));
-    }
-    EXPECT_EQ(d, 0) << "threads " << threads;
+    EXPECT_EQ(DifferingRunDoubles(ref, sys), 0) << "threads " << threads;
   }
   EXPECT_GT(ref.hull_state().velocity.norm(), 0.0);
 }

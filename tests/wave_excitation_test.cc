@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <complex>
 #include <fstream>
@@ -198,6 +199,41 @@ TEST(WaveExcitation, RampScaleAndTransferToCg) {
   const auto two = Components({Spec(1.0, 0.5, 22.5, 10.0), Spec(0.6, 0.8, 45.0, -50.0)});
   WaveExcitation ex2(t, two, x_O, 0.0, 0.0);
   EXPECT_LE((ex2.LoadAtReference(ctx.t_s) - f_O).norm(), 1e-12 * f_O.norm());
+}
+
+// Prefetch (weak coupling's look-ahead, HullLoadModel::Prefetch) only fills the memo: over 300 RK4
+// steps of the stage times, the model that is asked ahead for the next step's two new times gives
+// every Add the raw bits of the model that is not, at random poses and ramp scales.
+TEST(WaveExcitation, PrefetchLeavesEveryLoadBitForBit) {
+  const ExcitationTable t = ReadWamit3(kData + "semisub_jacob2012.3", kHams);
+  const auto comps = Components({Spec(1.0, 0.5, 22.5, 10.0), Spec(0.6, 0.8, 45.0, -50.0), Spec(0.4, 1.1, 60.0, 75.0)});
+  const Vec3 x_O(0.4, 0.5, 0.0);
+  WaveExcitation plain(t, comps, x_O, 3.0, -2.0), ahead(t, comps, x_O, 3.0, -2.0);
+  const double dt = 0.01;
+  double time = 11.0;
+  int differing = 0;
+  for (int step = 0; step < 300; ++step) {
+    for (const double ts : {time, time + 0.5 * dt, time + 0.5 * dt, time + dt}) {
+      RigidBodyState s;
+      s.position = Vec3(std::sin(ts), std::cos(0.7 * ts), 0.1 * std::sin(3.0 * ts));
+      s.euler = Vec3(0.02 * std::sin(ts), -0.03 * std::cos(ts), 0.1);
+      LoadContext ctx;
+      ctx.t_s = ts;
+      ctx.scale.waves = std::min(1.0, ts / 13.0);
+      HullLoads a, b;
+      plain.Add(s, ctx, a);
+      ahead.Add(s, ctx, b);
+      for (int k = 0; k < 3; ++k) {
+        differing += a.force(k) == b.force(k) && std::signbit(a.force(k)) == std::signbit(b.force(k)) ? 0 : 1;
+        differing += a.moment(k) == b.moment(k) && std::signbit(a.moment(k)) == std::signbit(b.moment(k)) ? 0 : 1;
+      }
+    }
+    const double t_new = time + dt;
+    ahead.Prefetch(t_new + 0.5 * dt);
+    ahead.Prefetch(t_new + dt);
+    time = t_new;
+  }
+  EXPECT_EQ(differing, 0);
 }
 
 }  // namespace

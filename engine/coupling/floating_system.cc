@@ -430,6 +430,8 @@ void FloatingSystem::StartDynamics() {
     for (auto& t : tops_) tops.push_back(t.get());
     weak_ = std::make_unique<WeakCoupling>(lines, tops, fairleads_, LineSubsteps(), hull_.model.get(), schedule_,
                                            runner_, frames, rotations);
+    // The members' next first RK4 stage inside the line phase (same bits, one hull phase fewer).
+    if (hull_.members != nullptr && num_lines() > 0) weak_->SetLookahead(hull_.members);
     weak_->PlaceFairleads(hull0_);
     for (int i = 0; i < num_lines(); ++i) {
       if (!StartLineDynamics(i, params, line_newton)) {

@@ -135,6 +135,7 @@ class FloatingSystem {
   std::vector<std::pair<std::string, double>> PhaseTimes() const;
   const StrongCoupling* strong() const { return strong_.get(); }
   const WeakCoupling* weak() const { return weak_.get(); }
+  WeakCoupling* weak() { return weak_.get(); }
 
   // The hull's mass [kg]: as given, or found by `mass_kg: balance` (BalanceMass).
   double hull_mass_kg() const { return scenario_.hull.mass_kg; }

@@ -25,6 +25,10 @@ class HullModel {
   void AcceptStep(const RigidBodyState& s, double t_s) {
     for (auto& m : models_) m->AcceptStep(s, t_s);
   }
+  // Every model's time-only part at t_s, ahead of an Add at t_s (HullLoadModel::Prefetch).
+  void Prefetch(double t_s) {
+    for (auto& m : models_) m->Prefetch(t_s);
+  }
   const RigidBodyProperties& properties() const { return props_; }
   RigidBodyProperties& mutable_properties() { return props_; }
 

@@ -121,6 +121,12 @@ WeakCoupling::WeakCoupling(std::vector<LineSolver*> lines, std::vector<FairleadM
     FPS_DEMAND(is_frame(static_cast<int>(i)) ? rotations_[i] != nullptr : lines_[i] != nullptr, "line " << i);
 }
 
+void WeakCoupling::SetLookahead(MorisonHull* members) {
+  FPS_DEMAND(members == nullptr || members->chunks() <= std::max<int>(1, static_cast<int>(lines_.size())),
+             "look-ahead chunks " << members->chunks() << " for " << lines_.size() << " lines");
+  ahead_ = members;
+}
+
 LoadContext WeakCoupling::ContextAt(double t) const {
   const double r = Ramp(t, schedule_.ramp_s).r;
   LoadContext c;
@@ -176,11 +182,24 @@ WkcStepReport WeakCoupling::Step(double dt) {
   // moment; its own slots only): what stays serial is the RK4 and the ordered sums. The hull models
   // with memory (the radiation convolution) take the accepted state in line 0's task: AcceptStep
   // needs s1 only and no line reads the hull models, so it overlaps the line phase (the same call
-  // with the same arguments as after the join: the same bits).
+  // with the same arguments as after the join: the same bits). The last line's task also computes
+  // the time-only hull loads (wave excitation, drift) at the next step's two new stage times,
+  // t_{n+1} + dt/2 and t_{n+1} + dt as Rk4Step will form them (HullLoadModel::Prefetch: memo entries
+  // of the same function, so the same bits; a next step of another size just misses them): they
+  // leave the serial RK4. No model's AcceptStep touches those memos, so the two tasks may overlap.
+  // With a look-ahead (SetLookahead) the members' evaluation for the next step's first stage runs
+  // here too: its serial part now, its chunks in line tasks 1, 2, ... (no line reads the hull).
   const BodyPointFrame f0(s0), f1(s1);
   const int n = static_cast<int>(lines_.size());
+  const int ahead_chunks = ahead_ != nullptr && n > 0 ? ahead_->chunks() : 0;
+  if (ahead_chunks > 0) ahead_->BeginAhead(s1, ContextAt(t_new));
   runner_->ForEach(n, [&](int i) {
     if (i == 0) hull_->AcceptStep(s1, t_new);
+    if (i == n - 1) {
+      hull_->Prefetch(t_new + 0.5 * dt);
+      hull_->Prefetch(t_new + dt);
+    }
+    for (int c = (i + n - 1) % n; c < ahead_chunks; c += n) ahead_->AheadChunk(c);
     tops_[i]->SetSegment(t_, PointOf(f0, fairleads_[i]), t_new, PointOf(f1, fairleads_[i]));
     if (is_frame(i)) {
       rotations_[i]->SetSegment(t_, s0, t_new, s1);

@@ -21,6 +21,7 @@
 #include "engine/core/parallel_runner.h"
 #include "engine/coupling/fairlead_motion.h"
 #include "engine/coupling/hull_model.h"
+#include "engine/hull/morison_hull.h"
 #include "engine/line/line_solver.h"
 
 namespace fps::engine {
@@ -74,6 +75,11 @@ class WeakCoupling {
   // Advances the whole system by dt. On a line failure the hull and the other lines have advanced;
   // the report names the first failing line (the run stops there).
   WkcStepReport Step(double dt);
+  // The hull's Morison members (one of hull's models, or nullptr): each step then evaluates them
+  // for the next step's first RK4 stage (the accepted state s_{n+1} at t_{n+1}) inside the line
+  // phase, chunk c in line task (c + 1) mod n (MorisonHull::BeginAhead): one hull phase fewer per
+  // step, the same bits. Needs members->chunks() <= the number of lines.
+  void SetLookahead(MorisonHull* members);
 
   const RigidBodyState& state() const { return state_; }
   double time() const { return t_; }
@@ -98,6 +104,7 @@ class WeakCoupling {
   std::vector<Vec3> fairleads_;
   std::vector<int> substeps_;
   HullModel* hull_;
+  MorisonHull* ahead_ = nullptr;  // SetLookahead
   LoadSchedule schedule_;
   ParallelRunner* runner_;
   RigidBodyState state_;

@@ -53,6 +53,12 @@ class HullLoadModel {
   virtual ~HullLoadModel() = default;
   virtual void Add(const RigidBodyState& s, const LoadContext& ctx, HullLoads& out) = 0;
   virtual void AcceptStep(const RigidBodyState& /*s*/, double /*t_s*/) {}
+  // Computes ahead whatever part of the loads depends on time alone, for a later Add at exactly
+  // t_s (WaveExcitation, WaveDrift: their LoadCache). Weak coupling calls it for the next step's
+  // stage times inside the line phase, on another task than AcceptStep, so an override may touch
+  // only data that neither its own AcceptStep nor any other model touches. It must not change what
+  // a later Add returns (the same bits with or without it).
+  virtual void Prefetch(double /*t_s*/) {}
 };
 
 }  // namespace fps::engine

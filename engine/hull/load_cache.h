@@ -1,11 +1,14 @@
 #pragma once
-// A two-entry memo of a load that depends on time only (WaveExcitation, WaveDrift: sums over every
+// A four-entry memo of a load that depends on time only (WaveExcitation, WaveDrift: sums over every
 // wave component, with a cosine each). Classical RK4 asks for t, t + dt/2 twice and t + dt, and the
 // next step starts at t + dt again, so two of every four stage evaluations repeat an earlier time
-// exactly; strong coupling's Newton iterations ask for the same t_{n+1} every iteration. A hit
-// returns the stored value of the same deterministic function: the same bits as recomputing it.
-// Times are compared exactly (the stage times are computed the same way every time). Not
-// thread-safe, like the load models that own it (hull_types.h).
+// exactly; strong coupling's Newton iterations ask for the same t_{n+1} every iteration. Weak
+// coupling also asks ahead (HullLoadModel::Prefetch) for the next step's two new stage times while
+// the lines run, so its RK4 finds all four in the memo: four entries hold this step's t + dt/2 and
+// t + dt (the next step's t) and the next step's two. A hit returns the stored value of the same
+// deterministic function: the same bits as recomputing it. Times are compared exactly (the stage
+// times are computed the same way every time); entries are replaced oldest first. Not thread-safe,
+// like the load models that own it (hull_types.h).
 #include "engine/core/types.h"
 
 namespace fps::engine {
@@ -18,7 +21,7 @@ class LoadCache {
     for (Entry& e : entries_)
       if (e.valid && e.t_s == t_s) return e.load;
     Entry& e = entries_[next_];
-    next_ ^= 1;
+    next_ = (next_ + 1) % kEntries;
     e.load = f(t_s);
     e.t_s = t_s;
     e.valid = true;
@@ -31,7 +34,8 @@ class LoadCache {
     Vec6 load = Vec6::Zero();
     bool valid = false;
   };
-  Entry entries_[2];
+  static constexpr int kEntries = 4;
+  Entry entries_[kEntries];
   int next_ = 0;
 };
 

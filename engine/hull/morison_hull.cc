@@ -1,6 +1,8 @@
 #include "engine/hull/morison_hull.h"
 
 #include <algorithm>
+#include <bit>
+#include <cstdint>
 #include <cmath>
 #include <sstream>
 #include <utility>
@@ -144,6 +146,8 @@ void MorisonHull::SetRunner(ParallelRunner* runner, int chunks) {
   grid_a_.assign(n, Vec3::Zero());
   grid_state_.assign(n, WaveState{});
   chunk_grid_items_.assign(chunks, 0);
+  ahead_done_.assign(chunks, 0);
+  ahead_ = false;
 }
 
 void MorisonHull::EnableTimeGrid(double interval_s, double ramp_s) {
@@ -249,6 +253,44 @@ WaveState MorisonHull::GridWaves(int k, const GridStep& g) const {
 
 void MorisonHull::Evaluate(const FluidField& field, const RigidBodyState& s, double t_s, FieldScale scale,
                            Hydro hydro, bool grid) {
+  bool mean_surface = false;
+  const GridStep g = EvaluateSetup(field, s, t_s, scale, hydro, grid, &mean_surface);
+  // (2) Per item, in chunks: cut, kinematics, contribution (each writes its own items' slots only).
+  if (runner_ != nullptr && chunks_ > 1) {
+    runner_->ForEach(chunks_, [&](int c) { EvaluateChunk(c, field, s, t_s, scale, hydro, mean_surface, g); });
+  } else {
+    for (int c = 0; c < chunks_; ++c) EvaluateChunk(c, field, s, t_s, scale, hydro, mean_surface, g);
+  }
+}
+
+MorisonHull::Hydro MorisonHull::HydroOf(MorisonParts parts) {
+  const bool hydro = parts != MorisonParts::kBuoyancy;
+  const bool inertia = parts == MorisonParts::kAll || parts == MorisonParts::kHydrodynamic;
+  return !hydro ? Hydro::kNone : inertia ? Hydro::kFull : Hydro::kDragOnly;
+}
+
+void MorisonHull::BeginAhead(const RigidBodyState& s, const LoadContext& ctx) {
+  ahead_state_ = s;
+  ahead_t_s_ = ctx.t_s;
+  ahead_scale_ = ctx.scale;
+  ahead_hydro_ = HydroOf(parts_);
+  ahead_grid_on_ = GridFor(ctx);
+  ahead_grid_ = EvaluateSetup(fluid_ != nullptr ? *fluid_ : kStillWater, s, ctx.t_s, ctx.scale, ahead_hydro_,
+                              ahead_grid_on_, &ahead_mean_surface_);
+  std::fill(ahead_done_.begin(), ahead_done_.end(), 0);
+  ahead_ = true;
+}
+
+void MorisonHull::AheadChunk(int c) {
+  FPS_DEMAND(ahead_ && c >= 0 && c < chunks_, "look-ahead chunk " << c << " of " << chunks_);
+  EvaluateChunk(c, fluid_ != nullptr ? *fluid_ : kStillWater, ahead_state_, ahead_t_s_, ahead_scale_, ahead_hydro_, ahead_mean_surface_, ahead_grid_);
+  ahead_done_[c] = 1;
+}
+
+MorisonHull::GridStep MorisonHull::EvaluateSetup(const FluidField& field, const RigidBodyState& s, double t_s,
+                                                 FieldScale scale, Hydro hydro, bool grid,
+                                                 bool* mean_surface_out) {
+  ahead_ = false;  // every evaluation rewrites the items' slots
   // (1) Serial: the pose, each member's axis and cut direction, the strip end points.
   body_to_global_ = GlobalToBody(s.euler).transpose();
   const Mat3& At = body_to_global_;
@@ -282,12 +324,8 @@ void MorisonHull::Evaluate(const FluidField& field, const RigidBodyState& s, dou
       nodes_[mb.first_node + k] = s.position + At * X;
     }
   }
-  // (2) Per item, in chunks: cut, kinematics, contribution (each writes its own items' slots only).
-  if (runner_ != nullptr && chunks_ > 1) {
-    runner_->ForEach(chunks_, [&](int c) { EvaluateChunk(c, field, s, t_s, scale, hydro, mean_surface, g); });
-  } else {
-    for (int c = 0; c < chunks_; ++c) EvaluateChunk(c, field, s, t_s, scale, hydro, mean_surface, g);
-  }
+  *mean_surface_out = mean_surface;
+  return g;
 }
 
 void MorisonHull::CutItem(int k, const FluidField& field, double t_s, FieldScale scale, bool mean_surface,
@@ -513,18 +551,37 @@ void MorisonHull::AccumulateHydrodynamic(HullLoads& out) const {
   out.added_mass += added;
 }
 
+namespace {
+bool SameBits(const Vec3& a, const Vec3& b) {
+  for (int k = 0; k < 3; ++k)
+    if (std::bit_cast<std::uint64_t>(a(k)) != std::bit_cast<std::uint64_t>(b(k))) return false;
+  return true;
+}
+bool SameBits(const RigidBodyState& a, const RigidBodyState& b) {
+  return SameBits(a.position, b.position) && SameBits(a.euler, b.euler) && SameBits(a.velocity, b.velocity) &&
+         SameBits(a.omega, b.omega);
+}
+}  // namespace
+
 void MorisonHull::AddParts(const RigidBodyState& s, const LoadContext& ctx, MorisonParts parts,
                            HullLoads& out) {
   const FluidField& field = fluid_ != nullptr ? *fluid_ : kStillWater;
-  const bool hydro = parts != MorisonParts::kBuoyancy;
+  const Hydro hydro = HydroOf(parts);
   const bool buoyancy = parts == MorisonParts::kAll || parts == MorisonParts::kBuoyancy ||
                         parts == MorisonParts::kBuoyancyAndDrag;
-  const bool inertia = parts == MorisonParts::kAll || parts == MorisonParts::kHydrodynamic;
   // The time grid for the time-marching callers only (never the statics; header comment).
-  const bool grid = grid_interval_s_ > 0.0 && !ctx.statics;
-  Evaluate(field, s, ctx.t_s, ctx.scale, !hydro ? Hydro::kNone : inertia ? Hydro::kFull : Hydro::kDragOnly, grid);
+  const bool grid = GridFor(ctx);
+  // The look-ahead (BeginAhead) is this very evaluation when its arguments are: then only the sums.
+  const bool ahead = ahead_ && hydro == ahead_hydro_ && grid == ahead_grid_on_ &&
+                     ctx.t_s == ahead_t_s_ && ctx.scale.waves == ahead_scale_.waves &&
+                     ctx.scale.current == ahead_scale_.current && SameBits(s, ahead_state_);
+  if (ahead) {
+    for (int c = 0; c < chunks_; ++c) FPS_DEMAND(ahead_done_[c] != 0, "look-ahead chunk " << c << " did not run");
+  } else {
+    Evaluate(field, s, ctx.t_s, ctx.scale, hydro, grid);
+  }
   if (buoyancy) AccumulateBuoyancy(s, out, nullptr);
-  if (hydro) AccumulateHydrodynamic(out);
+  if (hydro != Hydro::kNone) AccumulateHydrodynamic(out);
 }
 
 void MorisonHull::Add(const RigidBodyState& s, const LoadContext& ctx, HullLoads& out) {

@@ -195,6 +195,17 @@ class MorisonHull final : public HullLoadModel {
   void SetRunner(ParallelRunner* runner, int chunks);
   int chunks() const { return chunks_; }
 
+  // Look-ahead (weak coupling, WeakCoupling::SetLookahead): Add(s, ctx) evaluated in advance, its
+  // per-strip work split into chunks() pieces that the caller runs as tasks of its own phase.
+  // BeginAhead does the serial part (pose, axes, strip end points; the time grid's interval at
+  // ctx.t_s), AheadChunk(c) chunk c's cuts, kinematics and contributions, as Add's phase would. The
+  // next Add (or AddParts with the hull's own parts) at bit-identical s and equal ctx then only sums
+  // them in member order: the same operations on the same values in another order of time, so the
+  // same bits. Any other evaluation in between drops the look-ahead (and recomputes). Every chunk
+  // must have run before that Add (checked); no other call on this hull may overlap the chunks.
+  void BeginAhead(const RigidBodyState& s, const LoadContext& ctx);
+  void AheadChunk(int c);
+
   // Puts the items' wave kinematics on a time grid of interval_s (> 0; see the header comment),
   // ramped by Ramp(t, ramp_s). Needs a fluid with wave samples. Sizes the per-item samples.
   void EnableTimeGrid(double interval_s, double ramp_s);
@@ -256,6 +267,12 @@ class MorisonHull final : public HullLoadModel {
   // grid: take what the time grid gives (only with EnableTimeGrid; the fluid is fluid_).
   void Evaluate(const FluidField& field, const RigidBodyState& s, double t_s, FieldScale scale, Hydro hydro,
                 bool grid = false);
+  // Evaluate's serial step (1); returns the grid step and whether the surface is the mean one.
+  GridStep EvaluateSetup(const FluidField& field, const RigidBodyState& s, double t_s, FieldScale scale,
+                         Hydro hydro, bool grid, bool* mean_surface);
+  // AddParts' evaluation arguments for ctx and parts.
+  static Hydro HydroOf(MorisonParts parts);
+  bool GridFor(const LoadContext& ctx) const { return grid_interval_s_ > 0.0 && !ctx.statics; }
   // Step (2) for chunk c of chunks_ (items c, c + chunks_, ...).
   void EvaluateChunk(int c, const FluidField& field, const RigidBodyState& s, double t_s, FieldScale scale,
                      Hydro hydro, bool mean_surface, const GridStep& g);
@@ -307,6 +324,16 @@ class MorisonHull final : public HullLoadModel {
   std::vector<Contribution> contribution_;  // per item
   ParallelRunner* runner_ = nullptr;
   int chunks_ = 1;
+  // Look-ahead (BeginAhead): the evaluation's arguments, and which chunks have run.
+  bool ahead_ = false;
+  RigidBodyState ahead_state_;
+  double ahead_t_s_ = 0.0;
+  FieldScale ahead_scale_;
+  Hydro ahead_hydro_ = Hydro::kNone;
+  bool ahead_mean_surface_ = false;
+  bool ahead_grid_on_ = false;
+  GridStep ahead_grid_;
+  std::vector<unsigned char> ahead_done_;  // per chunk
   int chunk_capacity_ = 0;  // items per chunk at most: chunk c's wet arrays are [c cap, (c + 1) cap)
   // Time grid (EnableTimeGrid): per item, the samples at T_k, T_{k+1} and whether each was taken in
   // the water (its u, a valid); per item, the last evaluation's strip-fully-wet flag and source.

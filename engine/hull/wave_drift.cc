@@ -52,6 +52,11 @@ Vec6 WaveDrift::LoadAtReference(double t_s) const {
   return 2.0 * p.cwiseProduct(q);
 }
 
+void WaveDrift::Prefetch(double t_s) {
+  if (mode_ == DriftMode::kMean) return;
+  cache_.Get(t_s, [this](double t) { return LoadAtReference(t); });
+}
+
 void WaveDrift::Add(const RigidBodyState& s, const LoadContext& ctx, HullLoads& out) {
   // Statics: the mean at full scale. Mean held: D̄ + s_w² (F(t) − D̄). Otherwise s_w² F(t).
   if (ctx.statics) {

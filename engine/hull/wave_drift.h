@@ -48,6 +48,8 @@ class WaveDrift final : public HullLoadModel {
             const Vec3& p_GO_body_m, double ref_x_m, double ref_y_m, bool hold_mean = false);
 
   void Add(const RigidBodyState& s, const LoadContext& ctx, HullLoads& out) override;
+  // Newman's sums at t_s into the memo (HullLoadModel::Prefetch; nothing for the mean alone).
+  void Prefetch(double t_s) override;
 
   // Unscaled load about O at time t (s_w = 1); kMean ignores t.
   Vec6 LoadAtReference(double t_s) const;

@@ -51,6 +51,10 @@ Vec6 WaveExcitation::LoadAtReference(double t_s) const {
   return f;
 }
 
+void WaveExcitation::Prefetch(double t_s) {
+  cache_.Get(t_s, [this](double t) { return LoadAtReference(t); });
+}
+
 void WaveExcitation::Add(const RigidBodyState& s, const LoadContext& ctx, HullLoads& out) {
   if (ctx.scale.waves == 0.0) return;
   const Vec6& f = cache_.Get(ctx.t_s, [this](double t) { return LoadAtReference(t); });

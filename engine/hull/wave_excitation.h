@@ -35,6 +35,8 @@ class WaveExcitation final : public HullLoadModel {
                  const Vec3& p_GO_body_m, double ref_x_m, double ref_y_m);
 
   void Add(const RigidBodyState& s, const LoadContext& ctx, HullLoads& out) override;
+  // The sum over the components at t_s into the memo (HullLoadModel::Prefetch).
+  void Prefetch(double t_s) override;
 
   // Unscaled load about O at time t [N, N m] (s_w = 1).
   Vec6 LoadAtReference(double t_s) const;
