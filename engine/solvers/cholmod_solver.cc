@@ -1,6 +1,8 @@
 #include "engine/solvers/cholmod_solver.h"
 
+#include <algorithm>
 #include <cstring>
+#include <utility>
 
 #include <cholmod.h>
 
@@ -46,11 +48,9 @@ void CholmodSolver::Analyze(int n, const std::vector<int>& col_ptr, const std::v
   cholmod_common* c = &impl_->c;
   n_ = n;
   nnz_ = static_cast<int>(row_index.size());
-  impl_->A = cholmod_allocate_sparse(n, n, nnz_, /*sorted=*/1, /*packed=*/1, /*stype=*/1, CHOLMOD_REAL, c);
-  FPS_DEMAND(impl_->A != nullptr, "cholmod_allocate_sparse failed for n=" << n << " nnz=" << nnz_);
-  std::memcpy(impl_->A->p, col_ptr.data(), sizeof(int) * (n + 1));
-  std::memcpy(impl_->A->i, row_index.data(), sizeof(int) * nnz_);
-  std::memset(impl_->A->x, 0, sizeof(double) * nnz_);
+  col_ptr_ = col_ptr;
+  row_index_ = row_index;
+  values_.assign(nnz_, 0.0);
   // Exactly one ordering, as asked (CHOLMOD would otherwise try several and keep the best).
   c->nmethods = 1;
   c->method[0].ordering =
@@ -62,21 +62,71 @@ void CholmodSolver::Analyze(int n, const std::vector<int>& col_ptr, const std::v
   // (the hull); supernodes gain nothing at these sizes and simplicial refactorisation reuses L.
   c->supernodal = CHOLMOD_SIMPLICIAL;
   c->final_ll = 1;
+  // (1) The fill-reducing permutation P of the pattern as given (with its postorder).
+  cholmod_sparse* a0 = cholmod_allocate_sparse(n, n, nnz_, /*sorted=*/1, /*packed=*/1, /*stype=*/1, CHOLMOD_REAL, c);
+  FPS_DEMAND(a0 != nullptr, "cholmod_allocate_sparse failed for n=" << n << " nnz=" << nnz_);
+  std::memcpy(a0->p, col_ptr.data(), sizeof(int) * (n + 1));
+  std::memcpy(a0->i, row_index.data(), sizeof(int) * nnz_);
+  std::memset(a0->x, 0, sizeof(double) * nnz_);
+  cholmod_factor* l0 = cholmod_analyze(a0, c);
+  FPS_DEMAND(l0 != nullptr && c->status == CHOLMOD_OK,
+             "cholmod_analyze failed (status " << c->status << ", ordering " << ToString(ordering) << ")");
+  perm_.assign(static_cast<const int*>(l0->Perm), static_cast<const int*>(l0->Perm) + n);
+  cholmod_free_factor(&l0, c);
+  cholmod_free_sparse(&a0, c);
+  // (2) The upper triangle of P A Pᵀ, (P A Pᵀ)(k, l) = A(perm[k], perm[l]), rows ascending in each
+  // column, and where each given entry lands in it (map_). Factorised in natural order it is the
+  // matrix CHOLMOD would form itself from A and P at every factorisation (two transposes of the
+  // whole matrix for an upper triangle, cholmod_factorize): so the same factor, without them.
+  std::vector<int> inv(n);
+  for (int k = 0; k < n; ++k) inv[perm_[k]] = k;
+  std::vector<int> count(n + 1, 0);
+  for (int j = 0; j < n; ++j)
+    for (int k = col_ptr[j]; k < col_ptr[j + 1]; ++k) ++count[std::max(inv[row_index[k]], inv[j]) + 1];
+  std::vector<int> pp(n + 1, 0);
+  for (int j = 0; j < n; ++j) pp[j + 1] = pp[j] + count[j + 1];
+  std::vector<std::pair<int, int>> entries(nnz_);  // (row, given index), bucketed by column
+  std::vector<int> next(pp.begin(), pp.end() - 1);
+  for (int j = 0; j < n; ++j)
+    for (int k = col_ptr[j]; k < col_ptr[j + 1]; ++k) {
+      const int r = std::min(inv[row_index[k]], inv[j]), col = std::max(inv[row_index[k]], inv[j]);
+      entries[next[col]++] = {r, k};
+    }
+  map_.assign(nnz_, 0);
+  impl_->A = cholmod_allocate_sparse(n, n, nnz_, /*sorted=*/1, /*packed=*/1, /*stype=*/1, CHOLMOD_REAL, c);
+  FPS_DEMAND(impl_->A != nullptr, "cholmod_allocate_sparse failed for n=" << n << " nnz=" << nnz_);
+  int* ap = static_cast<int*>(impl_->A->p);
+  int* ai = static_cast<int*>(impl_->A->i);
+  for (int j = 0; j <= n; ++j) ap[j] = pp[j];
+  for (int j = 0; j < n; ++j) {
+    std::sort(entries.begin() + pp[j], entries.begin() + pp[j + 1]);
+    for (int q = pp[j]; q < pp[j + 1]; ++q) {
+      ai[q] = entries[q].first;
+      map_[entries[q].second] = q;
+    }
+  }
+  std::memset(impl_->A->x, 0, sizeof(double) * nnz_);
+  c->method[0].ordering = CHOLMOD_NATURAL;
+  c->postorder = 0;
   impl_->L = cholmod_analyze(impl_->A, c);
   FPS_DEMAND(impl_->L != nullptr && c->status == CHOLMOD_OK,
-             "cholmod_analyze failed (status " << c->status << ", ordering " << ToString(ordering) << ")");
+             "cholmod_analyze failed on the permuted pattern (status " << c->status << ")");
   impl_->B = cholmod_zeros(n, 1, CHOLMOD_REAL, c);
 }
 
-double* CholmodSolver::values() { return static_cast<double*>(impl_->A->x); }
+double* CholmodSolver::values() { return values_.data(); }
 
 bool CholmodSolver::Factorize() {
   cholmod_common* c = &impl_->c;
+  double* ax = static_cast<double*>(impl_->A->x);
+  for (int k = 0; k < nnz_; ++k) ax[map_[k]] = values_[k];
   const int ok = cholmod_factorize(impl_->A, impl_->L, c);
   if (!ok || c->status != CHOLMOD_OK || impl_->L->minor < static_cast<size_t>(n_)) {
-    error_ = c->status == CHOLMOD_NOT_POSDEF
-                 ? "matrix not positive definite at column " + std::to_string(impl_->L->minor)
-                 : "cholmod_factorize failed, status " + std::to_string(c->status);
+    // The column in the given numbering (the factor's column k is the given DOF perm[k]).
+    const std::size_t minor = impl_->L->minor;
+    const std::string where = minor < static_cast<std::size_t>(n_) ? std::to_string(perm_[minor]) : std::to_string(minor);
+    error_ = c->status == CHOLMOD_NOT_POSDEF ? "matrix not positive definite at column " + where
+                                             : "cholmod_factorize failed, status " + std::to_string(c->status);
     return false;
   }
   return true;
@@ -84,20 +134,21 @@ bool CholmodSolver::Factorize() {
 
 void CholmodSolver::Solve(double* b) {
   cholmod_common* c = &impl_->c;
-  std::memcpy(impl_->B->x, b, sizeof(double) * n_);
+  // P A Pᵀ (P x) = P b: (P b)_k = b[perm[k]], x[perm[k]] = (P x)_k.
+  double* bx = static_cast<double*>(impl_->B->x);
+  for (int k = 0; k < n_; ++k) bx[k] = b[perm_[k]];
   const int ok = cholmod_solve2(CHOLMOD_A, impl_->L, impl_->B, nullptr, &impl_->X, nullptr, &impl_->Y,
                                 &impl_->E, c);
   FPS_DEMAND(ok, "cholmod_solve2 failed, status " << c->status);
-  std::memcpy(b, impl_->X->x, sizeof(double) * n_);
+  const double* xx = static_cast<const double*>(impl_->X->x);
+  for (int k = 0; k < n_; ++k) b[perm_[k]] = xx[k];
 }
 
 Eigen::MatrixXd CholmodSolver::DenseMatrix() const {
   Eigen::MatrixXd a = Eigen::MatrixXd::Zero(n_, n_);
-  const int* p = static_cast<const int*>(impl_->A->p);
-  const int* i = static_cast<const int*>(impl_->A->i);
-  const double* x = static_cast<const double*>(impl_->A->x);
   for (int j = 0; j < n_; ++j)
-    for (int k = p[j]; k < p[j + 1]; ++k) a(i[k], j) = a(j, i[k]) = x[k];  // upper triangle stored
+    for (int k = col_ptr_[j]; k < col_ptr_[j + 1]; ++k)
+      a(row_index_[k], j) = a(j, row_index_[k]) = values_[k];  // upper triangle stored
   return a;
 }
 

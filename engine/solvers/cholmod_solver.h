@@ -3,7 +3,10 @@
 // global factorisation (the paper's method). The pattern is fixed for a run: symbolic analysis (with
 // the fill-reducing ordering) once, numeric factorisation every Newton iteration into the same
 // factor, solves into preallocated workspaces (cholmod_solve2), so the time loop allocates nothing
-// after the first factorisation.
+// after the first factorisation. The matrix is stored permuted by the fill-reducing ordering, so
+// each numeric factorisation works on it directly in natural order (CHOLMOD would otherwise form
+// P A Pᵀ from A by two transposes every time: 14 % of a strong-coupling step, docs/performance.md
+// §20); the caller sees the matrix and vectors in its own numbering.
 //
 // Not thread-safe: one CholmodSolver (and its cholmod_common) per thread, as CHOLMOD requires.
 #include <string>
@@ -52,6 +55,11 @@ class CholmodSolver {
   int n_ = 0;
   int nnz_ = 0;
   std::string error_;
+  // The pattern as given and its values (values()); perm_[k]: the given DOF at the factor's
+  // column k (CHOLMOD's fill-reducing ordering, found once); map_[k]: where given entry k sits in
+  // the stored upper triangle of P A Pᵀ, which CHOLMOD factorises in natural order (Analyze).
+  std::vector<int> col_ptr_, row_index_, perm_, map_;
+  std::vector<double> values_;
 };
 
 }  // namespace fps::engine
