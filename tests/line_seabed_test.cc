@@ -117,6 +117,81 @@ TEST(SeabedSmoothing, TangentMatchesCentralDifferencesInsideTheBand) {
   }
 }
 
+// Every switch of the law, both sides: the seabed level p = 0, the band's edge p = band, and the
+// no-suction clip f_n = 0 of a rising node (where the damper cancels the spring), inside the band and
+// beyond it, smoothed and sharp (band 0), with friction. At points a small gap g off each switch the
+// analytic tangent (force_x and force_v separately) must match central differences whose stencil
+// stays on that side (step g/100) — the Newton matrix StC's touchdown iterations use
+// (docs/performance.md §19). Off the seabed and on the clipped side the tangent is exactly zero.
+TEST(SeabedSmoothing, TangentMatchesDifferencesOnBothSidesOfEverySwitch) {
+  const SeabedModel sb = Seabed(0.7);
+  const double kA = sb.stiffness_Pa_per_m * kContact_m2, cA = sb.damping_Pa_s_per_m * kContact_m2;
+  constexpr double kGap = 1e-3;  // relative distance of the evaluation points from the switch
+  // Central differences with step h = g/100 on a cubic: truncation (h/band)² ~ 1e-10 and the
+  // penetration's round-off eps |z| / h ~ 1e-6 of the slope at the smallest step (g = 1e-3 of a
+  // 2.9 mm band): 1e-5 of the tangent's scale (kA in x, cA in v) leaves margin; a missing or wrong
+  // term is O(1) of it (the damper's blending term alone is cA |v_z| psi' ~ 3e2 kA at s = 1/2).
+  constexpr double kFdRelTol = 1e-5;
+  struct Point {
+    double band, p, vz;
+    const char* what;
+  };
+  std::vector<Point> points;
+  for (double band : {Band(sb), 0.0}) {
+    const double b = band > 0.0 ? band : Band(sb);  // length scale of the gaps for the sharp law
+    for (double side : {-1.0, 1.0}) {
+      points.push_back({band, side * kGap * b, -0.1, "seabed level"});
+      if (band > 0.0) points.push_back({band, band * (1.0 + side * kGap), -0.1, "band edge"});
+      // The clip of a rising node at p: v_z* = kA phi(p) / (cA psi(p)); side -1: in contact.
+      for (double p : {0.5 * b, 1.5 * b}) {
+        if (band == 0.0 && p < b) continue;
+        const double s = band > 0.0 ? std::min(p / band, 1.0) : 1.0;
+        const double phi = band > 0.0 && s < 1.0 ? band * s * s * (2.0 - s) : p;
+        const double psi = band > 0.0 && s < 1.0 ? s * s * (3.0 - 2.0 * s) : 1.0;
+        const double vstar = kA * phi / (cA * psi);
+        points.push_back({band, p, vstar * (1.0 + side * kGap), "no-suction clip"});
+      }
+    }
+  }
+  int in_contact = 0, clipped_or_off = 0;
+  for (const Point& q : points) {
+    const double b = q.band > 0.0 ? q.band : Band(sb);
+    const Vec3 x(2.0, -1.0, sb.z_m - q.p), v(0.3, -0.2, q.vz);
+    TangentWeights wx, wv;
+    wx.force_x = 1.0;
+    wv.force_v = 1.0;
+    Mat3 Tx = Mat3::Zero(), Tv = Mat3::Zero();
+    Vec3 g = Vec3::Zero();
+    EvaluateSeabedNode(sb, kContact_m2, x, v, &g, &wx, &Tx, q.band);
+    const bool contact = g.z() < 0.0;
+    g.setZero();
+    EvaluateSeabedNode(sb, kContact_m2, x, v, &g, &wv, &Tv, q.band);
+    // Steps: 1/100 of the distance to the nearest switch (in z at least kGap b: exactly that at the
+    // level and the edge, 1.5 and 3 kGap b at the clips beyond and in the band; in v_z at the clip
+    // kGap v_z*), and at most 1/100 of the friction velocity scale.
+    const double hx = 1e-2 * kGap * b;
+    const double hv = 1e-2 * std::min(kGap * std::abs(q.vz), sb.friction_velocity_m_s);
+    auto gx = [&](const Vec3& xx) { return G(sb, q.band, xx, v); };
+    auto gv = [&](const Vec3& vv) { return G(sb, q.band, x, vv); };
+    const Mat3 Fx = test::CentralJacobian(gx, x, hx), Fv = test::CentralJacobian(gv, v, hv);
+    const double ex = (Fx - Tx).cwiseAbs().maxCoeff(), ev = (Fv - Tv).cwiseAbs().maxCoeff();
+    std::printf("%-16s band %.2e p %+.4e vz %+.4e %s: |FD - tangent| %.2e kA (x), %.2e cA (v)\n", q.what, q.band,
+                q.p, q.vz, contact ? "contact" : "no force", ex / kA, ev / cA);
+    EXPECT_LE(ex, kFdRelTol * kA) << q.what << " p " << q.p << " vz " << q.vz << "\nanalytic:\n" << Tx << "\nFD:\n" << Fx;
+    EXPECT_LE(ev, kFdRelTol * cA) << q.what << " p " << q.p << " vz " << q.vz << "\nanalytic:\n" << Tv << "\nFD:\n" << Fv;
+    if (contact) {
+      ++in_contact;
+    } else {
+      ++clipped_or_off;
+      EXPECT_EQ(Tx.cwiseAbs().maxCoeff(), 0.0);
+      EXPECT_EQ(Tv.cwiseAbs().maxCoeff(), 0.0);
+    }
+  }
+  // Both sides of every switch were visited: force on one side, none on the other (level, clip).
+  EXPECT_GE(in_contact, 7);
+  EXPECT_GE(clipped_or_off, 5);
+}
+
 TEST(SeabedSmoothing, RestingGroundedNodesSitOnTheSharpLaw) {
   const Scenario sc = test::GroundedChainScenario(25.0);
   const BuiltLine b = BuildLine(sc, sc.lines[0]);

@@ -451,6 +451,7 @@ void FloatingSystem::StartDynamics() {
   opt.connection_stiffness_factor = an.coupling.connection_stiffness_factor;
   opt.hull_jacobian_once_per_step = an.coupling.hull_jacobian_per_step;
   opt.hull_jacobian_interval_steps = an.coupling.hull_jacobian_interval_steps;
+  opt.seabed_tangent_refresh = an.coupling.seabed_tangent_refresh;
   for (const auto& l : scenario_.lines)
     if (l.dt_s > 0.0)
       throw InputError({InputProblem{l.source.path + ".dt_s",

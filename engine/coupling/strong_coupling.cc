@@ -92,6 +92,26 @@ StrongCoupling::StrongCoupling(std::vector<LineSolver*> lines, std::vector<Vec3>
   }
   k_w_.assign(n, 0.0);
   P_.assign(n, Mat3::Zero());
+  FPS_DEMAND(options_.seabed_tangent_refresh >= 0.0, "seabed tangent refresh " << options_.seabed_tangent_refresh);
+  seabed_kt_.resize(n);
+  node_mass_.resize(n);
+  refreshed_.assign(n, 0);
+  for (int i : local_) {
+    if (is_frame(i)) continue;
+    // Unknown node u is line node j = u + 1; m_j = half the structural and normal added mass of
+    // each adjacent element (the lumped mass of the node's transverse motion).
+    const LineModel& m = lines_[i]->model();
+    const int nu = lines_[i]->num_dofs() / 3;
+    seabed_kt_[i].assign(nu, Mat3::Zero());
+    node_mass_[i].assign(nu, 0.0);
+    for (int u = 0; u < nu; ++u) {
+      const int j = u + 1;
+      double mj = 0.0;
+      if (j - 1 >= 0 && j - 1 < m.num_elements()) mj += 0.5 * (m.elements[j - 1].mass + m.elements[j - 1].added_n);
+      if (j < m.num_elements()) mj += 0.5 * (m.elements[j].mass + m.elements[j].added_n);
+      node_mass_[i][u] = mj;
+    }
+  }
   hull_offset_ = off;
   num_dofs_ = off + 6;
   top_in_.assign(n, Vec3::Zero());
@@ -335,6 +355,13 @@ bool StrongCoupling::Evaluate(const double* d, const double* v, const double* ab
   const double* q = d + hull_offset_;
   h_.Set(q, v + hull_offset_, abar + hull_offset_);
   const bool condensed = options_.solver == StcSolver::kCondensed;
+  // StcOptions::seabed_tangent_refresh: lines whose seabed tangent went stale get a fresh one in an
+  // evaluation without a tangent (after the first tangent; condensed solver only).
+  const bool refresh_on = condensed && options_.seabed_tangent_refresh > 0.0;
+  if (w != nullptr) {
+    w_last_ = *w;
+    have_w_last_ = true;
+  }
   runner_->ForEach(static_cast<int>(local_.size()), [&](int k) {
     const int i = local_[k];
     const PointMotion p = h_.Point(fairleads_[i]);
@@ -357,10 +384,17 @@ bool StrongCoupling::Evaluate(const double* d, const double* v, const double* ab
     }
     LineSolver& L = *lines_[i];
     L.SetTopKinematics(p.x, p.v, p.a);
-    line_ok_[i] = L.Evaluate(d + o, v + o, abar + o, inertia + o, force + o, w) ? 1 : 0;
-    if (w != nullptr && line_ok_[i]) {
+    const TangentWeights* wl = w;
+    refreshed_[i] = 0;
+    if (w == nullptr && refresh_on && have_w_last_ && SeabedTangentStale(i, d + o, v + o, w_last_, false)) {
+      wl = &w_last_;
+      refreshed_[i] = 1;
+    }
+    line_ok_[i] = L.Evaluate(d + o, v + o, abar + o, inertia + o, force + o, wl) ? 1 : 0;
+    if (wl != nullptr && line_ok_[i]) {
+      if (refresh_on) SeabedTangentStale(i, d + o, v + o, *wl, /*store=*/true);
       T_[i] = h_.PointJacobian(fairleads_[i]);
-      k_w_[i] = w->force_x * k_conn_[i];
+      k_w_[i] = wl->force_x * k_conn_[i];
       if (condensed) {
         const Mat3& S = L.tangent_mode() == LineSolver::TangentMode::kLu ? L.factorization().LastPivot()
                                                                           : L.ldlt().LastPivot();
@@ -400,24 +434,31 @@ bool StrongCoupling::Evaluate(const double* d, const double* v, const double* ab
     ref_[i] = lines_[i]->ReferenceForce();
   }
   if (reduction_ != nullptr) {
-    // Every line's reaction, reference force and status (and with a tangent its 6×6 block): slot =
-    // top_in (3), top_g (3), ok, reference force [, S_i column-major (36)].
-    const bool blocks = w != nullptr && condensed;
+    // Every line's reaction, reference force and status (and with a tangent, or with the seabed
+    // refresh, its 6×6 block and whether it was refreshed): slot = top_in (3), top_g (3), ok,
+    // reference force [, S_i column-major (36), refreshed].
+    const bool blocks = condensed && (w != nullptr || refresh_on);
     Exchange(
-        blocks ? 44 : 8,
+        blocks ? 45 : 8,
         [&](int i, double* x) {
           Vec3::Map(x) = top_in_[i];
           Vec3::Map(x + 3) = top_g_[i];
           x[6] = line_ok_[i];
           x[7] = ref_[i];
-          if (blocks) Mat6::Map(x + 8) = S_[i];
+          if (blocks) {
+            Mat6::Map(x + 8) = S_[i];
+            x[44] = refreshed_[i];
+          }
         },
         [&](int i, const double* x) {
           top_in_[i] = Eigen::Map<const Vec3>(x);
           top_g_[i] = Eigen::Map<const Vec3>(x + 3);
           line_ok_[i] = x[6] != 0.0 ? 1 : 0;
           ref_[i] = x[7];
-          if (blocks) S_[i] = Eigen::Map<const Mat6>(x + 8);
+          if (blocks) {
+            S_[i] = Eigen::Map<const Mat6>(x + 8);
+            refreshed_[i] = x[44] != 0.0 ? 1 : 0;
+          }
         });
   }
   failed_line_ = -1;
@@ -442,7 +483,25 @@ bool StrongCoupling::Evaluate(const double* d, const double* v, const double* ab
   }
   if (w == nullptr) {
     timings_.hull += Seconds(t1, Clock::now());
-    return true;
+    bool any = false;
+    for (int i = 0; i < num_lines(); ++i) {
+      if (!refreshed_[i]) continue;
+      any = true;
+      ++timings_.seabed_refreshes;
+    }
+    if (!any) return true;
+    // Some lines' blocks S_i are new: the 6×6 hull matrix K_hh + Σ S_i again, with the hull block of
+    // the last tangent (in line order, as there).
+    const auto t2 = Clock::now();
+    K_red_ = K_hh_;
+    for (int i = 0; i < num_lines(); ++i) K_red_ += S_[i];
+    const auto t3 = Clock::now();
+    timings_.reduction += Seconds(t2, t3);
+    red_lu_.compute(K_red_);
+    reduced_rcond_ = red_lu_.rcond();
+    const bool ok = K_red_.allFinite() && reduced_rcond_ > 1e3 * std::numeric_limits<double>::epsilon();
+    timings_.factorize += Seconds(t3, Clock::now());
+    return ok;
   }
   ++timings_.tangents;
   HullTangent(q, v + hull_offset_, abar + hull_offset_, ctx, *w);
@@ -466,6 +525,37 @@ bool StrongCoupling::Evaluate(const double* d, const double* v, const double* ab
     timings_.factorize += Seconds(t3, Clock::now());
   }
   return factored;
+}
+
+bool StrongCoupling::SeabedTangentStale(int i, const double* d, const double* v, const TangentWeights& w,
+                                        bool store) {
+  // Per unknown node u (line node j = u + 1, at d[3u..3u+3), v[3u..3u+3)): K_sb = the seabed
+  // contact's weighted 3×3 tangent there (zero off the seabed or where the normal force is zero),
+  // exactly as LineSolver adds it to the node's diagonal block.
+  const LineSolver& L = *lines_[i];
+  const SeabedModel& sb = L.model().seabed;
+  std::vector<Mat3>& kt = seabed_kt_[i];
+  const int nu = static_cast<int>(kt.size());
+  if (!sb.enabled) return false;
+  const double eta = options_.seabed_tangent_refresh;
+  bool stale = false;
+  Vec3 g;
+  Mat3 K;
+  for (int u = 0; u < nu && !stale; ++u) {
+    const int j = u + 1;
+    const Eigen::Map<const Vec3> x(d + 3 * u), vel(v + 3 * u);
+    K.setZero();
+    if (x.z() < sb.z_m) {
+      g.setZero();
+      EvaluateSeabedNode(sb, L.model().node_contact_m2[j], x, vel, &g, &w, &K, L.seabed_band_m(j));
+    }
+    if (store) {
+      kt[u] = K;
+    } else {
+      stale = (K - kt[u]).cwiseAbs().maxCoeff() > eta * w.mass * node_mass_[i][u];
+    }
+  }
+  return stale;
 }
 
 void StrongCoupling::Solve(double* rhs) {

@@ -116,6 +116,19 @@ struct StcOptions {
   // block across steps; the Newmark weights must be unchanged, i.e. the same Δt, else it is
   // refreshed). 1 = refreshed at every step.
   int hull_jacobian_interval_steps = 10;
+  // Seabed refresh of a reused factorisation (condensed solver, truss lines; 0 = off). In an
+  // evaluation without a tangent (the Newton iteration may then solve with the factorisation of an
+  // earlier iterate: NewtonSettings::reuse_contraction), a line gets a fresh tangent, factorisation
+  // and condensed block S_i (and the 6×6 hull matrix is refactorised) when at one of its nodes the
+  // seabed contact's tangent block K_sb = w_x ∂G/∂x + w_v ∂G/∂v (EvaluateSeabedNode, with the weights
+  // of the last tangent) differs from the one in its factorisation by more than this fraction of the
+  // node's inertia term w_m m_j (m_j = half the structural and normal added mass of its elements):
+  //   max_ab |K_sb(now) − K_sb(factorised)|_ab > seabed_tangent_refresh × w_m m_j.
+  // A node touching down or lifting off changes its diagonal by w_x kA + w_v cA ≈ 2.3 w_m m_j (a
+  // riser node on the default seabed, Δt = 0.01 s), and the damper's tangent varies as fast across
+  // the touchdown band; the old factorisation then throws the node through the seabed and back
+  // (docs/performance.md §19). Only the Newton matrix changes, never the residual.
+  double seabed_tangent_refresh = 0.1;
 };
 
 // Per-phase wall times [s], summed over the run.
@@ -128,6 +141,7 @@ struct StcTimings {
   long evaluations = 0, tangents = 0, solves = 0;
   long hull_jacobians = 0;  // central-difference hull Jacobians computed (12 hull evaluations each)
   long hull_loads_reused = 0;  // Evaluate's hull loads taken from the memo (same state, same step)
+  long seabed_refreshes = 0;   // line tangents refreshed by StcOptions::seabed_tangent_refresh
   double exchange = 0.0;    // in StcReduction::GatherLines (lines over processes; waiting included)
   long exchanges = 0;
 };
@@ -218,6 +232,10 @@ class StrongCoupling final : public NewmarkSystem {
   void HullForceOnly(const GeneralizedHull& h, const LoadContext& ctx, Vec6* force);
   void HullTangent(const double* q, const double* qd, const double* qdd, const LoadContext& ctx,
                    const TangentWeights& w);
+  // StcOptions::seabed_tangent_refresh: line i's seabed tangent blocks at its unknown nodes at (d, v)
+  // (the line's own DOF arrays) with weights w, compared with seabed_kt_[i] (true: stale); with
+  // store, written there instead (after a tangent). No allocation.
+  bool SeabedTangentStale(int i, const double* d, const double* v, const TangentWeights& w, bool store);
   void BuildGlobalPattern();
   void FillGlobal();
   LoadContext ContextAt(double t) const;
@@ -259,6 +277,14 @@ class StrongCoupling final : public NewmarkSystem {
   double reduced_rcond_ = 0.0;
   std::vector<Eigen::VectorXd> ext_;                     // per line extended work vector
   std::vector<char> line_ok_;
+  // StcOptions::seabed_tangent_refresh: per line, per unknown node, the seabed tangent block in the
+  // line's factorisation, and w_m m_j's mass m_j; the weights of the last tangent; per line, whether
+  // the last Evaluate refreshed its tangent.
+  std::vector<std::vector<Mat3>> seabed_kt_;
+  std::vector<std::vector<double>> node_mass_;
+  TangentWeights w_last_;
+  bool have_w_last_ = false;
+  std::vector<char> refreshed_;
   int failed_line_ = -1;
   std::vector<double> ref_;                              // per line ReferenceForce at the last Evaluate
   std::vector<std::array<double, 4>> norms_;             // per line Σ r², max |r|, its DOF, max |Δx|

@@ -729,6 +729,7 @@ void LoadCouplingSection(ProblemSink& sink, const YAML::Node& node, CouplingSpec
   m.ReadChoice("hull_jacobian", c.hull_jacobian_per_step, kHullJacobian);
   m.ReadInt("hull_jacobian_interval_steps", c.hull_jacobian_interval_steps, Need::kOptional,
             Range::AtLeast(1, ">= 1"));
+  m.ReadDouble("seabed_tangent_refresh", c.seabed_tangent_refresh, Need::kOptional, Range::NonNegative());
   m.Finish();
   if (c.kind == CouplingKind::kStcGlobal && !c.symmetric_tangent)
     sink.Add("analysis.coupling.symmetric_tangent", m.MarkOf("symmetric_tangent"),
@@ -886,6 +887,7 @@ void WriteCouplingYaml(std::ostream& o, const CouplingSpec& c) {
   o << "    connection_stiffness_factor: " << Num(c.connection_stiffness_factor) << "\n";
   o << "    hull_jacobian: " << (c.hull_jacobian_per_step ? "per_step" : "per_iteration") << "\n";
   o << "    hull_jacobian_interval_steps: " << c.hull_jacobian_interval_steps << "\n";
+  o << "    seabed_tangent_refresh: " << Num(c.seabed_tangent_refresh) << "\n";
 }
 
 }  // namespace fps::engine

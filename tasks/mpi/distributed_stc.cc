@@ -35,6 +35,7 @@ void DistributedStrongCoupling::Start() {
   opt.connection_stiffness_factor = an.coupling.connection_stiffness_factor;
   opt.hull_jacobian_once_per_step = an.coupling.hull_jacobian_per_step;
   opt.hull_jacobian_interval_steps = an.coupling.hull_jacobian_interval_steps;
+  opt.seabed_tangent_refresh = an.coupling.seabed_tangent_refresh;
   std::vector<engine::LineSolver*> lines(sys_->num_lines(), nullptr);
   for (int i : exchange_->local_lines()) lines[i] = &sys_->line(i);
   strong_ = std::make_unique<engine::StrongCoupling>(lines, sys_->fairleads_body(), &sys_->hull_model(),

@@ -1,0 +1,138 @@
+// Strong coupling's seabed refresh of a reused factorisation (StcOptions::seabed_tangent_refresh,
+// engine/coupling/strong_coupling.h): a line whose seabed contact tangent went stale gets a fresh
+// tangent in an iteration that would otherwise solve with an old factorisation. Only the Newton
+// matrix changes, so the refreshed run converges to the same solution as the run without it, within
+// the Newton tolerance, in fewer iterations; it is deterministic over thread counts and allocates
+// nothing in the time loop.
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <cstdio>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "engine/coupling/floating_system.h"
+#include "engine/coupling/strong_coupling.h"
+#include "tasks/graph/graph_runner.h"
+#include "tests/support/allocation_counter.h"
+#include "tests/support/moored_hull_case.h"
+
+namespace fps::engine {
+namespace {
+
+// The four-chain semisub of tests/support/moored_hull_case.h (grounded chains, 25 m elements) in a
+// regular swell H = 4 m, T = 14 s ramped in over 5 s, condensed StC at 0.05 s: the chains' touchdown
+// points travel over their 25 m nodes, which land on and lift off the seabed every wave (top
+// tensions up to 414 kN, never slack; at H = 6 m, T = 12 s the chains snap and two runs that differ
+// at round-off level part ways physically, no use for comparing Newton matrices).
+constexpr double kDt_s = 0.05;
+Scenario TouchdownCase(double refresh) {
+  Scenario sc = test::MooredSemisubScenario(CouplingKind::kStcCondensed, kDt_s, 25.0, 4.0, 14.0, 5.0);
+  sc.analysis.coupling.seabed_tangent_refresh = refresh;
+  return sc;
+}
+
+struct Series {
+  std::vector<double> state;  // per step: CG position and Euler angles, then every top tension
+  long iterations = 0;
+  long refreshes = 0;
+  int cuts = 0;
+  double max_axial_stiffness_N_m = 0.0;  // max EA/L0 over the lines' elements
+};
+
+Series March(const Scenario& sc, ParallelRunner* runner, int steps) {
+  FloatingSystem sys(sc, runner);
+  EXPECT_TRUE(sys.SolveStatics().converged);
+  sys.StartDynamics();
+  Series r;
+  for (int n = 0; n < steps; ++n) {
+    const CoupledStepReport rep = sys.Step(kDt_s);
+    EXPECT_TRUE(rep.ok) << "step " << n;
+    if (!rep.ok) break;
+    r.iterations += rep.newton_iterations;
+    r.cuts += rep.result.cuts;
+    const RigidBodyState& s = sys.hull_state();
+    for (int k = 0; k < 3; ++k) r.state.push_back(s.position[k]);
+    for (int k = 0; k < 3; ++k) r.state.push_back(s.euler[k]);
+    for (int i = 0; i < sys.num_lines(); ++i) r.state.push_back(sys.line(i).top_force().norm());
+  }
+  r.refreshes = sys.strong()->timings().seabed_refreshes;
+  for (int i = 0; i < sys.num_lines(); ++i)
+    for (const ElementProps& e : sys.line(i).model().elements)
+      r.max_axial_stiffness_N_m = std::max(r.max_axial_stiffness_N_m, e.EA / e.L0);
+  return r;
+}
+
+constexpr int kSteps = 300;  // 15 s: the ramp and 10 s of waves
+
+// Same root, fewer iterations. The CG and the Euler angles [rad] of the two runs agree to 10× the
+// increment tolerance (each run's state is within ~1e-6 m of the root at every step; the same bound
+// as the other Newton-matrix options, tests/coupling_options_test.cc); the top tensions to the
+// force that 10× that tolerance stretches the stiffest element by (max EA/L0 × 1e-5 m) —
+// differences at the Newton tolerance's level, not the physics'.
+TEST(StcSeabedRefresh, SameSolutionInFewerIterations) {
+  SerialRunner serial;
+  const Series off = March(TouchdownCase(0.0), &serial, kSteps);
+  const Series on = March(TouchdownCase(0.1), &serial, kSteps);
+  ASSERT_EQ(off.state.size(), on.state.size());
+  const int per_step = static_cast<int>(off.state.size()) / kSteps;
+  double pos = 0.0, ten = 0.0, ten_max = 0.0;
+  for (std::size_t k = 0; k < off.state.size(); ++k) {
+    const int c = static_cast<int>(k) % per_step;
+    const double d = std::abs(off.state[k] - on.state[k]);
+    if (c < 6) pos = std::max(pos, d);
+    else ten = std::max(ten, d), ten_max = std::max(ten_max, std::abs(off.state[k]));
+  }
+  std::printf("seabed refresh off vs on, %d steps: Newton iterations %ld vs %ld (%ld line refreshes), cuts %d vs %d; "
+              "max CG/angle difference %.3e, max top-tension difference %.3e N (bound %.3e N) of %.3e N\n",
+              kSteps, off.iterations, on.iterations, on.refreshes, off.cuts, on.cuts, pos, ten,
+              off.max_axial_stiffness_N_m * 1e-5, ten_max);
+  constexpr double kSameRoot_m = 1e-5;     // 10× the increment tolerance (see above)
+  const double same_tension_N = off.max_axial_stiffness_N_m * kSameRoot_m;  // (see above)
+  EXPECT_LE(pos, kSameRoot_m);
+  EXPECT_LE(ten, same_tension_N);
+  EXPECT_EQ(off.refreshes, 0);
+  EXPECT_GT(on.refreshes, 0) << "the case must exercise the refresh";
+  EXPECT_LT(on.iterations, off.iterations);
+}
+
+// The refresh decision is per line (its own nodes), the 6×6 sums in line order: the same bits on the
+// graph runner with 1 and 2 threads as serially.
+TEST(StcSeabedRefresh, SameBitsForAnyThreadCount) {
+  SerialRunner serial;
+  const Scenario sc = TouchdownCase(0.1);
+  constexpr int kShort = 120;
+  const Series ref = March(sc, &serial, kShort);
+  ASSERT_GT(ref.refreshes, 0);
+  for (int threads : {1, 2}) {
+    tasks::GraphRunner graph(static_cast<int>(sc.lines.size()), threads);
+    const Series r = March(sc, &graph, kShort);
+    ASSERT_EQ(r.state.size(), ref.state.size());
+    int differing = 0;
+    for (std::size_t k = 0; k < r.state.size(); ++k)
+      differing += std::bit_cast<std::uint64_t>(r.state[k]) != std::bit_cast<std::uint64_t>(ref.state[k]);
+    EXPECT_EQ(differing, 0) << threads << " threads";
+    EXPECT_EQ(r.iterations, ref.iterations) << threads << " threads";
+    EXPECT_EQ(r.refreshes, ref.refreshes) << threads << " threads";
+  }
+}
+
+// No heap allocation in time steps that refresh lines (the work arrays are sized at construction).
+TEST(StcSeabedRefresh, RefreshingStepsDoNotAllocate) {
+  SerialRunner serial;
+  FloatingSystem sys(TouchdownCase(0.1), &serial);
+  ASSERT_TRUE(sys.SolveStatics().converged);
+  sys.StartDynamics();
+  for (int n = 0; n < 120; ++n) ASSERT_TRUE(sys.Step(kDt_s).ok);  // into the waves (and lazy sizing)
+  const long before = sys.strong()->timings().seabed_refreshes;
+  g_allocations = 0;
+  g_counting = true;
+  for (int n = 0; n < 60; ++n) sys.Step(kDt_s);
+  g_counting = false;
+  EXPECT_EQ(g_allocations.load(), 0);
+  EXPECT_GT(sys.strong()->timings().seabed_refreshes, before) << "the steps measured must refresh lines";
+}
+
+}  // namespace
+}  // namespace fps::engine
