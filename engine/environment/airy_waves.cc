@@ -187,6 +187,31 @@ double AiryWaves::WaveZoneBottom(double scale) const {
   return std::min(z_b, -eta_b);  // and always wet
 }
 
+WaveErrorScales AiryWaves::ErrorScalesAt(double z_m) const {
+  const double h = depth_m_, e = max_elevation_m_;
+  double ze = 0.0;  // the surface, for points that can be dry
+  if (z_m <= -e && e < h) {
+    ze = stretching_ == Stretching::kWheeler ? h * (z_m + e) / (h - e) : z_m;
+    ze = std::clamp(ze, -h, 0.0);
+  }
+  WaveErrorScales out;
+  for (const AiryComponent& c : components_) {
+    const double k = c.k_rad_m, w = c.omega_rad_s;
+    // e^{-2k(z'+h)} < 4e-18 once k(z'+h) > 20: below half an ulp of 1, so P is the same double.
+    const double kz = k * (ze + h);
+    const double p = std::exp(k * ze) * (1.0 + (kz < 20.0 ? std::exp(-2.0 * kz) : 0.0)) * c.inv_one_minus_e2kh;
+    const double aw = std::abs(c.amplitude_m) * w * p;  // a ω P
+    const double w4 = w * w * w * w;
+    out.hermite_u += aw * w4 / 384.0;
+    out.hermite_a += aw * w4 * w / 384.0;
+    out.gradient_u += aw * k;
+    out.gradient_a += aw * w * k;
+    out.eta_max += std::abs(c.amplitude_m);
+    out.hermite_eta += std::abs(c.amplitude_m) * w4 / 384.0;
+  }
+  return out;
+}
+
 AiryWaves::Workspace::Workspace(const AiryWaves& waves) {
   const std::size_t n = kWorkspacePerComponent * waves.padded_components();
   if (n <= inline_.size()) {

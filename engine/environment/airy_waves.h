@@ -154,6 +154,15 @@ class AiryWaves {
                       std::span<double> storage) const;
   static constexpr std::size_t kRateWorkspacePerComponent = kAiryRateWorkspacePerComponent;
 
+  // KinematicsTimeGrid's error scales (FluidField::WaveErrorScalesAt) for a point at z, every
+  // component summed: z'_hi is the highest evaluation depth any elevation |η| <= max_elevation_m() = E
+  // allows (Wheeler: z'_hi = h (z + E)/(h - E); otherwise z), clamped to [-h, 0], and
+  //   P_j = C_j(z'_hi) = cosh k_j(z'_hi + h) / sinh k_j h
+  // (as e^{k z'} (1 + e^{-2k(z'+h)}) / (1 - e^{-2kh})), which is >= |C_j(z')|, |S_j(z')| for every
+  // z' <= z'_hi, C and S increasing with z' above the seabed. A point that can be dry or in a trough's
+  // reach (z > -E, or E >= h) gets the surface values, z'_hi = 0, P_j = coth k_j h.
+  WaveErrorScales ErrorScalesAt(double z_m) const;
+
   // Bottom of the wave zone at this wave scale: every point at or below this z (global frame) is wet
   // and has every component negligible whatever the elevation (so AtPoint returns eta_known = false).
   // -infinity with a zero tolerance (exact kinematics everywhere) or when some component reaches the

@@ -69,6 +69,18 @@ inline WaveState StateAt(const WaveStateArrays& w, std::size_t i) {
   return st;
 }
 
+// Magnitude scales of the wave kinematics at a depth, for KinematicsTimeGrid's depth-adaptive
+// interval (FluidField::WaveErrorScalesAt): per component j (amplitude a_j, frequency ω_j,
+// wavenumber k_j) with P_j >= |C_j|, |S_j| a bound of its depth profiles where the point can be,
+//   hermite_u = Σ a ω⁵ P / 384, hermite_a = Σ a ω⁶ P / 384  (Hermite error of u, a per Δ⁴),
+//   gradient_u = Σ a ω k P,     gradient_a = Σ a ω² k P      (bounds of |∇u|, |∇a|),
+// and, independent of the depth, the elevation's: eta_max = Σ a (>= |η|) and
+// hermite_eta = Σ a ω⁴ / 384 (the Hermite error of η per Δ⁴).
+struct WaveErrorScales {
+  double hermite_u = 0.0, hermite_a = 0.0, gradient_u = 0.0, gradient_a = 0.0;
+  double eta_max = 0.0, hermite_eta = 0.0;
+};
+
 class FluidField {
  public:
   virtual ~FluidField() = default;
@@ -101,6 +113,12 @@ class FluidField {
     (void)p, (void)waves, (void)scale, (void)u, (void)a;
     FPS_DEMAND(false, "this fluid field has no wave samples");
   }
+  // The scales above for a point at z (global frame) under any elevation and wave scale <= 1; false
+  // when the field cannot say (KinematicsTimeGrid then keeps the uniform interval).
+  virtual bool WaveErrorScalesAt(double z_m, WaveErrorScales* out) const {
+    (void)z_m, (void)out;
+    return false;
+  }
   // CompleteKinematics on the states StateAt(w, i), the same bits (this default does exactly that,
   // one point at a time); for KinematicsTimeGrid::EvaluateFused. segment has p.size() entries of
   // scratch the caller keeps between calls (any initial value): a field may remember there where
@@ -132,6 +150,10 @@ class StillWater final : public FluidField {
   bool SupportsWaveSamples() const override { return true; }
   void SampleWaves(std::span<const Vec3>, double, double, double, std::span<WaveSample> out) const override {
     for (WaveSample& s : out) s = WaveSample{};
+  }
+  bool WaveErrorScalesAt(double, WaveErrorScales* out) const override {
+    *out = WaveErrorScales{};  // no waves
+    return true;
   }
   void CompleteKinematics(std::span<const Vec3> p, std::span<const WaveState>, FieldScale,
                           std::span<Vec3> u, std::span<Vec3> a) const override {

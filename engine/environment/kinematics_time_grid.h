@@ -23,6 +23,44 @@
 // and likewise for a (one more ω per component). The per-step path (Δ = 0) has its own lag: it
 // evaluates at the start-of-step position, |∇u| |v| dt. docs/performance.md §7 has the numbers.
 //
+// Depth-adaptive interval (scenario key environment.waves.kinematics_interval_max_s = M Δ; the
+// second constructor, M > 1). Point i uses its own interval [T_a, T_a + m_i Δ], T_a = a_i Δ, m_i a
+// power of two in [1, M]. Its samples are at the interval's two ends; the end sample of one
+// interval is the start sample of the next (C¹ as above), and only the points whose interval ends
+// at a grid time T_k enter a new one there: at the first step with t > T_k they take their new m_i
+// from the converged state then, sample the end at the predicted X_i = x_i(T_k) + m_i Δ v_i(T_k),
+// gathered by m into compact lists (one SampleWaves call per m and grid time). Between samples
+// s_i = (t - T_a)/(m_i Δ) and the Hermite weights are per point. (A jump in time restarts every
+// point at T_k at its current position.)
+//
+// The criterion. The bound above, for interval L = m Δ at a point whose evaluation depth is at most
+// z' (the depth profiles of the components decay with depth), is
+//   B(L, z') = H(z') L⁴ + D(z') (|v| L/4 + a_max L²/2),
+//   H(z') = Σ_j a_j ω_j⁵ P_j(z') / 384,  D(z') = Σ_j a_j ω_j k_j P_j(z')    (for u)
+// (for a the same with one more ω_j in each term: Σ a ω⁶ P / 384 and Σ a ω² k P), with P_j the
+// amplitudes' depth bound P_j(z') = C_j(z') = cosh k_j(z'+h) / sinh k_j h >= |C_j|, |S_j| at every
+// evaluation depth <= z' (C, S increase with z' above the seabed), so that P_j(0) = coth k_j h is the
+// surface value; every component is summed, the ones the tolerance drops at that depth included
+// (a larger sum: conservative). FluidField::WaveErrorScalesAt gives H and D for a point at z at the
+// highest evaluation depth any elevation |η| <= Σ a_j allows it (Wheeler: z' = h (z + Σa)/(h - Σa)),
+// and the surface values for points that can ever be dry (z > -Σ a_j). Class j (m = 2^j) is allowed
+// at z when, for u and for a,
+//   H(z) m⁴ <= H(0)  and  D(z) m² <= D(0),
+// so that B(m Δ, z) <= B(Δ, 0) for every |v| and a_max whatsoever (m² >= m covers the |v| term):
+// no point's bound exceeds the one the user accepts with Δ at the surface, the worst point of the
+// uniform grid. (The ramp's factor r(t) <= 1 scales both sides alike.) H, D increase with z, so class
+// j holds below a depth Z_j, found once by bisection at construction (class_depth(j)). Which depth:
+// the point moves, so a point entering at T_k with candidate L = m Δ uses the highest of its start
+// sample's z (the previous end sample's predicted position), its z now and its predicted end z
+// (z + L v_z), plus the margin kAccelerationBound L²/2 for the path's departure from that straight
+// prediction:
+//   z_c(L) = max(z_start, z, z + L v_z) + kAccelerationBound L² / 2,
+// and m_i is the largest power of two <= M with z_c(m_i Δ) <= Z_{log2 m_i} (else 1). Points that can
+// be dry keep Δ. The interpolated elevation, whose error E_η = Σ a ω⁴ (mΔ)⁴/384 does not decay with
+// depth, feeds only the wet test and the current's reference; class j also requires
+// z <= -Σ a - E_η(2^j Δ), so a point with m > 1 stays wet whatever that error, and its current's
+// reference moves by at most E_η. (The case-study sea: Z_2 = -45.7 m, far below -Σ a - E_η = -28 m.)
+//
 // Same bits for any thread count (each point's samples depend only on its own state); no allocation
 // after construction (the field's per-thread buffer grows once per thread).
 #include <cstdint>
@@ -43,6 +81,17 @@ class KinematicsTimeGrid {
 
   // interval_s > 0; points: how many points every call passes.
   KinematicsTimeGrid(double interval_s, std::size_t points);
+  // The depth-adaptive interval (see above): max_multiple = M >= 1, a power of two; the class depths
+  // from field.WaveErrorScalesAt (a field without them leaves every point at Δ). M = 1 is the
+  // constructor above exactly (the same code path, the same bits).
+  KinematicsTimeGrid(double interval_s, std::size_t points, const FluidField& field, int max_multiple);
+
+  // The vertical acceleration [m/s²] a line node's path is assumed not to exceed in the class depth's
+  // margin: g. (The coupled test's chains reach 0.84 m/s²; a node falling freely reaches g.)
+  static constexpr double kAccelerationBound = 9.81;
+  // Bisections of each class depth, from a bracket [2 z, z] found by doubling z from -1 m (at most
+  // ~1e7 m wide, so 40 halvings leave < 1e-5 m; a class depth is a bound's level, not a measurement).
+  static constexpr int kClassBisections = 40;
 
   // u, a at time t for points now at x with velocities v (the last converged state): interpolated
   // wave part, then field.CompleteKinematics at x. The waves ramp in as r(t) = Ramp(t, ramp_s), the
@@ -71,9 +120,24 @@ class KinematicsTimeGrid {
   static HermiteWeights Weights(double s, double interval_s);
 
   double interval_s() const { return interval_s_; }
+  int max_multiple() const { return max_multiple_; }
+  // Z_j of the criterion: class j (m = 2^j) is allowed at z <= class_depth(j); class_depth(0) = +inf;
+  // -inf when a class is never allowed. For tests.
+  double class_depth(int j) const { return class_depth_[static_cast<std::size_t>(j)]; }
+  // The multiple the criterion gives a point entering an interval with its start sample at z_start,
+  // now at z moving at v_z (M = 1: 1).
+  int MultipleFor(double z_start, double z, double v_z) const;
+  // Per point: the current interval's multiple m_i and its first grid index a_i (T_a = a_i Δ).
+  std::span<const std::int32_t> multiples() const { return mult_; }
+  std::span<const std::int64_t> interval_starts() const { return start_k_; }
+  // Point samples taken so far (a sampling pass over n points counts n), and per class j the number
+  // of intervals entered with m = 2^j (M > 1 only), for tests and diagnostics.
+  std::int64_t point_samples() const { return point_samples_; }
+  std::span<const std::int64_t> class_entries() const { return class_entries_; }
   // The interpolated wave part at the last Evaluate's time (before the current), for tests.
   std::span<const WaveState> states() const { return state_; }
-  // Number of sampling passes (one per grid time; two after a jump), for tests.
+  // Number of sampling passes (one per grid time; two after a jump; M > 1: one per multiple whose
+  // points end an interval there), for tests.
   std::int64_t sample_passes() const { return sample_passes_; }
   // Points whose two current samples are not both below the wave zone, for tests and diagnostics.
   std::size_t active_points() const;
@@ -98,7 +162,31 @@ class KinematicsTimeGrid {
   double EnterInterval(const FluidField& field, std::span<const Vec3> x, std::span<const Vec3> v,
                        double t_s, double ramp_s);
 
+  // The adaptive path's EnterInterval (M > 1), and its per-point weights and rows for EvaluateFused.
+  void EnterAdaptive(const FluidField& field, std::span<const Vec3> x, std::span<const Vec3> v,
+                     std::int64_t k, double ramp_s);
+  static void PointWeights(const double* start_s, const double* length_s, double t_s, std::size_t n,
+                           std::size_t begin, std::size_t end, double* w);
+  static void HermiteRowsPerPoint(const double* s0, const double* s1, std::size_t n, std::size_t begin,
+                                  std::size_t end, const double* w, double* out);
+  static void StorePoint(const WaveSample& w, std::size_t i, std::size_t n, SampleArrays* out);
+  void UpdateActive(std::size_t n);
+
   double interval_s_;
+  int max_multiple_ = 1;
+  int classes_ = 1;  // log2(M) + 1
+  std::vector<double> class_depth_;  // Z_j, j < classes_
+  // Per point (M > 1): first grid index a_i, multiple m_i, class log2 m_i, T_a and m_i Δ in seconds.
+  std::vector<std::int64_t> start_k_;
+  std::vector<std::int32_t> mult_;
+  std::vector<std::uint8_t> class_;
+  std::vector<double> start_s_, length_s_;
+  std::vector<double> weights_;            // EvaluateFused's h00, h10, h01, h11 rows, n each
+  std::vector<std::uint32_t> order_;       // the points to sample, grouped by class
+  std::vector<Vec3> compact_x_;            // their predicted positions, in that order
+  std::vector<WaveSample> compact_s_;      // their samples
+  std::vector<std::int64_t> class_entries_;
+  std::int64_t point_samples_ = 0;
   std::int64_t k_ = 0;
   bool valid_ = false;
   std::int64_t sample_passes_ = 0;

@@ -44,6 +44,11 @@ class Ocean final : public FluidField {
                    std::span<WaveSample> out) const override;
   void CompleteKinematics(std::span<const Vec3> p, std::span<const WaveState> waves, FieldScale scale,
                           std::span<Vec3> u, std::span<Vec3> a) const override;
+  // AiryWaves::ErrorScalesAt.
+  bool WaveErrorScalesAt(double z_m, WaveErrorScales* out) const override {
+    *out = waves_.ErrorScalesAt(z_m);
+    return true;
+  }
   // CompleteKinematics on structure-of-arrays states (FluidField::CompleteKinematicsArrays), the
   // loop invariants hoisted, per point the same operations in the same order; points not w.active
   // get the current only (u = +0.0 + scale.current · U(z), a = +0) and the current table's segment

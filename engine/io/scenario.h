@@ -131,6 +131,10 @@ struct EnvironmentSpec {
   // (cubic Hermite with exact time derivatives; KinematicsTimeGrid). A positive multiple of
   // analysis.dt_s; 0 = every step.
   double kinematics_interval_s = 0.0;
+  // Depth-adaptive grid interval: each line node uses m Δ, m a power of two with m Δ <= this, the
+  // largest m whose error bound at the node's depth stays within the bound of Δ at the surface
+  // (KinematicsTimeGrid). A power-of-two multiple of kinematics_interval_s; 0 = absent = Δ.
+  double kinematics_interval_max_s = 0.0;
   std::vector<WaveComponentSpec> waves;  // regular Airy components; empty: still water
   std::vector<SeaStateSpec> spectra;     // irregular seas, realised into components and summed
   WindSpec wind;

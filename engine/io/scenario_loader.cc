@@ -3,6 +3,7 @@
 #include "engine/io/hull_loader.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -120,6 +121,7 @@ class Loader {
     LoadHullSection(sink_, r.Child("hull"), s_.environment, base_dir_, s_.hull);
     LoadAnalysis(r.Child("analysis"));
     CheckKinematicsInterval();
+    CheckKinematicsIntervalMax();
     r.Finish();
     CheckHullAndCoupling(sink_, s_);
     return std::move(s_);
@@ -194,6 +196,9 @@ class Loader {
       interval_ok_ = w.ReadDouble("kinematics_interval_s", env.kinematics_interval_s, Need::kOptional,
                                   Range::NonNegative());
       interval_mark_ = w.MarkOf("kinematics_interval_s");
+      interval_max_ok_ = w.ReadDouble("kinematics_interval_max_s", env.kinematics_interval_max_s,
+                                      Need::kOptional, Range::Positive());
+      interval_max_mark_ = w.MarkOf("kinematics_interval_max_s");
       const YAML::Node comps = w.Child("components");
       if (ExpectSequence(sink_, comps, w.PathOf("components"))) {
         for (size_t i = 0; i < comps.size(); ++i) {
@@ -797,11 +802,35 @@ class Loader {
                   " (within 1e-9 relative), got " + Num(iv));
   }
 
+  // environment.waves.kinematics_interval_max_s: a power-of-two multiple 2^j >= 1 of a positive
+  // kinematics_interval_s, within the same relative 1e-9 as above.
+  void CheckKinematicsIntervalMax() {
+    const double mx = s_.environment.kinematics_interval_max_s, iv = s_.environment.kinematics_interval_s;
+    if (!interval_max_ok_) return;  // absent, or already reported
+    const std::string path = "environment.waves.kinematics_interval_max_s";
+    if (!(iv > 0.0)) {
+      sink_.Add(path, interval_max_mark_,
+                "needs environment.waves.kinematics_interval_s > 0 (the grid it lengthens), got " + Num(mx) +
+                    " with kinematics_interval_s " + Num(iv));
+      return;
+    }
+    constexpr double kMultipleTolerance = 1e-9;
+    const double ratio = mx / iv, n = std::round(ratio);
+    const bool power_of_two = n >= 1.0 && n <= 1073741824.0 &&
+                              std::has_single_bit(static_cast<unsigned long long>(n));
+    if (power_of_two && std::abs(ratio - n) <= kMultipleTolerance * ratio) return;
+    sink_.Add(path, interval_max_mark_,
+              "must be a power-of-two multiple (1, 2, 4, 8, ...) of environment.waves.kinematics_interval_s = " +
+                  Num(iv) + " (within 1e-9 relative), got " + Num(mx));
+  }
+
   ProblemSink& sink_;
   std::string base_dir_;
   Scenario s_;
   bool interval_ok_ = false;
   YAML::Mark interval_mark_;
+  bool interval_max_ok_ = false;
+  YAML::Mark interval_max_mark_;
   bool depth_ok_ = true;
   bool density_ok_ = true;
   bool gravity_ok_ = true;
@@ -911,6 +940,8 @@ std::string ExpandedScenarioYaml(const Scenario& s) {
   // key stays what it was.
   if (env.kinematics_interval_s > 0.0)
     o << "    kinematics_interval_s: " << Num(env.kinematics_interval_s) << "\n";
+  if (env.kinematics_interval_max_s > 0.0)
+    o << "    kinematics_interval_max_s: " << Num(env.kinematics_interval_max_s) << "\n";
   o << "    components:" << (env.waves.empty() ? " []" : "") << "\n";
   for (const auto& w : env.waves)
     o << "      - {height_m: " << Num(w.height_m) << ", period_s: " << Num(w.period_s)

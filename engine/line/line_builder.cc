@@ -53,6 +53,7 @@ BuiltLine BuildLine(const Scenario& sc, const LineSpec& spec) {
   m.anchor = spec.anchor;
   m.gravity_m_s2 = g;
   m.kinematics_interval_s = env.kinematics_interval_s;
+  m.kinematics_interval_max_s = env.kinematics_interval_max_s;
   m.seabed.z_m = -env.depth_m;
   m.seabed.stiffness_Pa_per_m = env.seabed.stiffness_Pa_per_m;
   m.seabed.damping_Pa_s_per_m = env.seabed.damping_Pa_s_per_m;

@@ -55,6 +55,9 @@ struct LineModel {
   // Wave kinematics at the nodes on a time grid of this interval [s] (KinematicsTimeGrid;
   // environment.waves.kinematics_interval_s); 0 = summed every step (LineSolver::UpdateFluid).
   double kinematics_interval_s = 0.0;
+  // Longest per-node interval of the depth-adaptive grid [s] (environment.waves.
+  // kinematics_interval_max_s, a power-of-two multiple of the interval); <= the interval: uniform.
+  double kinematics_interval_max_s = 0.0;
 
   int num_nodes() const { return static_cast<int>(s0_m.size()); }
   int num_elements() const { return static_cast<int>(elements.size()); }

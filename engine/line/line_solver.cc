@@ -33,7 +33,11 @@ LineSolver::LineSolver(const LineModel& model, const FluidField* fluid, const To
   if (model_.kinematics_interval_s > 0.0) {
     FPS_DEMAND(fluid_ != nullptr && fluid_->SupportsWaveSamples(),
                "line '" << model_.name << "': kinematics_interval_s needs a field with wave samples");
-    grid_.emplace(model_.kinematics_interval_s, static_cast<std::size_t>(nn));
+    const double iv = model_.kinematics_interval_s, mx = model_.kinematics_interval_max_s;
+    if (mx > iv)  // the depth-adaptive interval, M = mx / iv (a power of two: the loader checks)
+      grid_.emplace(iv, static_cast<std::size_t>(nn), *fluid_, static_cast<int>(std::lround(mx / iv)));
+    else
+      grid_.emplace(iv, static_cast<std::size_t>(nn));
   }
   step_inputs_.resize((nn - 1 + kTrussLanes - 1) / kTrussLanes);
   PackElementProperties();
