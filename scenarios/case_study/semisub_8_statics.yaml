@@ -26,6 +26,11 @@ environment:
     # increment test; the two differ by 5.9e-5 of the surge's std and <= 0.24 % of a tension's over
     # 700-1200 s (docs/performance.md §7, §7b, §10). 0 restores the per-step sums.
     kinematics_interval_s: 0.1
+    # The line nodes' interval grows with depth, by powers of two up to 0.8 s, where the interpolation and
+    # motion error bound at the node's depth stays within the surface bound at 0.1 s: 4.2x fewer node
+    # samples; 30 s against the uniform grid: surge 1.7e-6 of its std, tensions <= 7e-4 of theirs
+    # (docs/performance.md §18).
+    kinematics_interval_max_s: 0.8
     # JONSWAP Hs 7.16 m, Tp 14.78 s along +x (paper §5). gamma = 2.0: the paper does not state it; 2.0 is
     # the usual Campos Basin value for this 100-year sea (our choice, stated). The paper's equal period
     # intervals, 200 components over the automatic range, fixed seed.
@@ -203,6 +208,9 @@ analysis:
   # iterations, 1.4e-7 m RMS apart in surge, <= 1.3e-3 of a tension's std (docs/performance.md §16).
   # Strong coupling's residual test (the whole coupled system, against the largest of the lines' reference
   # loads) likewise at 1e-4: 30 s of StC-condensed took 2.61 iterations a step instead of 3.17, surge 3e-8 m
-  # RMS and tensions <= 2.7e-5 of their std apart (docs/performance.md §20).
+  # RMS and tensions <= 2.7e-5 of their std apart (docs/performance.md §20). With the seabed tangent refresh
+  # (§19) StC also keeps its factorisation across steps and starts from the linearly extrapolated
+  # acceleration: 30 s, 17 % fewer instructions, surge 2.6e-6 m and tensions <= 2.2e-4 of their std apart.
   newton: {max_step_cuts: 4, convergence_test: contraction_estimate, residual_tolerance: 1.0e-4,
+           keep_tangent: true, predictor: linear_acceleration,
            lines: {keep_tangent: true, predictor: quadratic_acceleration, residual_tolerance: 1.0e-4}}
