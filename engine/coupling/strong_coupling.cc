@@ -492,16 +492,7 @@ bool StrongCoupling::Evaluate(const double* d, const double* v, const double* ab
     if (!any) return true;
     // Some lines' blocks S_i are new: the 6×6 hull matrix K_hh + Σ S_i again, with the hull block of
     // the last tangent (in line order, as there).
-    const auto t2 = Clock::now();
-    K_red_ = K_hh_;
-    for (int i = 0; i < num_lines(); ++i) K_red_ += S_[i];
-    const auto t3 = Clock::now();
-    timings_.reduction += Seconds(t2, t3);
-    red_lu_.compute(K_red_);
-    reduced_rcond_ = red_lu_.rcond();
-    const bool ok = K_red_.allFinite() && reduced_rcond_ > 1e3 * std::numeric_limits<double>::epsilon();
-    timings_.factorize += Seconds(t3, Clock::now());
-    return ok;
+    return FactorizeReducedHull();
   }
   ++timings_.tangents;
   HullTangent(q, v + hull_offset_, abar + hull_offset_, ctx, *w);
@@ -509,14 +500,7 @@ bool StrongCoupling::Evaluate(const double* d, const double* v, const double* ab
   timings_.hull += Seconds(t1, t2);
   bool factored = true;
   if (condensed) {
-    K_red_ = K_hh_;
-    for (int i = 0; i < num_lines(); ++i) K_red_ += S_[i];
-    const auto t3 = Clock::now();
-    timings_.reduction += Seconds(t2, t3);
-    red_lu_.compute(K_red_);
-    reduced_rcond_ = red_lu_.rcond();
-    factored = K_red_.allFinite() && reduced_rcond_ > 1e3 * std::numeric_limits<double>::epsilon();
-    timings_.factorize += Seconds(t3, Clock::now());
+    factored = FactorizeReducedHull();
   } else {
     FillGlobal();
     const auto t3 = Clock::now();
@@ -634,6 +618,19 @@ void StrongCoupling::Solve(double* rhs) {
     Eigen::Map<Eigen::VectorXd>(rhs + offset_[i], n) = e.head(n);
   });
   timings_.solve += Seconds(t0, Clock::now()) - (timings_.exchange - exchange0);
+}
+
+bool StrongCoupling::FactorizeReducedHull() {
+  const auto t0 = Clock::now();
+  K_red_ = K_hh_;
+  for (int i = 0; i < num_lines(); ++i) K_red_ += S_[i];  // in line order
+  const auto t1 = Clock::now();
+  timings_.reduction += Seconds(t0, t1);
+  red_lu_.compute(K_red_);
+  reduced_rcond_ = red_lu_.rcond();
+  const bool ok = K_red_.allFinite() && reduced_rcond_ > 1e3 * std::numeric_limits<double>::epsilon();
+  timings_.factorize += Seconds(t1, Clock::now());
+  return ok;
 }
 
 double StrongCoupling::ReferenceForce() const {

@@ -236,6 +236,8 @@ class StrongCoupling final : public NewmarkSystem {
   // (the line's own DOF arrays) with weights w, compared with seabed_kt_[i] (true: stale); with
   // store, written there instead (after a tangent). No allocation.
   bool SeabedTangentStale(int i, const double* d, const double* v, const TangentWeights& w, bool store);
+  // The condensed hull matrix K_hh + Σ S_i (line order) and its LU; false if singular or not finite.
+  bool FactorizeReducedHull();
   void BuildGlobalPattern();
   void FillGlobal();
   LoadContext ContextAt(double t) const;
