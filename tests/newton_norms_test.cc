@@ -117,6 +117,25 @@ TEST(ArrayNorms, TwoNormHasTheDocumentedOrderIndependentOfAlignment) {
   }
 }
 
+// ArraySquaredNorms (StrongCoupling::Norms adds its squares over the lines): the sum of squares in
+// the documented order itself, and every other field ArrayNorms', for aligned and shifted segments.
+TEST(ArrayNorms, SquaredNormsAreTheDocumentedSumAndArrayNormsFields) {
+  Random rng(0x5eed1006);
+  for (int n : kSizes) {
+    SCOPED_TRACE(::testing::Message() << "n=" << n);
+    const Eigen::VectorXd r = rng.Vector(n + 1), dx = rng.Vector(n + 1);
+    for (int shift = 0; shift < 2; ++shift) {
+      const SquaredNorms s = ArraySquaredNorms(r.data() + shift, dx.data() + shift, n);
+      const NewtonNorms a = ArrayNorms(r.data() + shift, dx.data() + shift, n);
+      EXPECT_EQ(s.squares, DocumentedOrderSumOfSquares(r.data() + shift, n));
+      EXPECT_EQ(s.norms.residual_l2, a.residual_l2);
+      EXPECT_EQ(s.norms.residual_max, a.residual_max);
+      EXPECT_EQ(s.norms.worst_dof, a.worst_dof);
+      EXPECT_EQ(s.norms.increment_max, a.increment_max);
+    }
+  }
+}
+
 TEST(ArrayNorms, TwoNormHasTheBitsOfEigensSse2NormOnAVectorXd) {
   // The previous default was r.norm(); with Eigen's 2-wide SSE2 packets (the baseline x86-64 build)
   // its order is the documented one, so the change of implementation changed no result there.

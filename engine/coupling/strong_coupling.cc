@@ -653,22 +653,14 @@ void StrongCoupling::AcceptStep() {
 
 namespace {
 
-// Over x[0..n): Σ x_k² summed in index order, max |x_k| (a NaN wins over any number) and the index
-// of its first occurrence (-1 when n = 0, with max −1), and the same max of dx (when not null).
-// Plain sequential loops: the result does not depend on where the segment lies in memory (a
-// vectorised reduction groups the terms by the address's alignment), so a line gives the same bits
-// in the single-process DOF vector and in a part's.
+// Over x[0..n): Σ x_k², max |x_k| (NaN when any x_k is NaN) and the index of its first occurrence
+// (the first NaN's), and the same max of dx (when not null): ArraySquaredNorms, whose four lanes
+// are x_k with k mod 4 counted from the segment's start (not from an address), so a line gives the
+// same bits in the single-process DOF vector and in a part's. (Before: one sequential sum, whose
+// add-latency chain made this 4-5 % of an StC run; docs/performance.md §24.)
 std::array<double, 4> SegmentNorms(const double* x, const double* dx, int n) {
-  auto larger = [](double a, double m) { return a > m || (std::isnan(a) && !std::isnan(m)); };
-  double sq = 0.0, m = -1.0, mi = 0.0;
-  int worst = -1;
-  for (int k = 0; k < n; ++k) {
-    sq += x[k] * x[k];
-    const double a = std::abs(x[k]);
-    if (larger(a, m)) m = a, worst = k;
-    if (dx != nullptr && larger(std::abs(dx[k]), mi)) mi = std::abs(dx[k]);
-  }
-  return {sq, m, static_cast<double>(worst), mi};
+  const SquaredNorms s = ArraySquaredNorms(x, dx, n);
+  return {s.squares, s.norms.residual_max, static_cast<double>(s.norms.worst_dof), s.norms.increment_max};
 }
 
 }  // namespace

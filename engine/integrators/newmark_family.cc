@@ -185,9 +185,12 @@ void NormLanes(const double* __restrict r, const double* __restrict dx, int n4, 
 
 }  // namespace
 
-NewtonNorms ArrayNorms(const double* r, const double* dx, int n) {
-  NewtonNorms out;
-  if (n == 0) return out;  // all zero
+NewtonNorms ArrayNorms(const double* r, const double* dx, int n) { return ArraySquaredNorms(r, dx, n).norms; }
+
+SquaredNorms ArraySquaredNorms(const double* r, const double* dx, int n) {
+  SquaredNorms result;
+  NewtonNorms& out = result.norms;
+  if (n == 0) return result;  // all zero
   const int n4 = n - n % 4;
   double sq[4], mx[4], mi[4], ds[4];
   if (dx != nullptr)
@@ -204,6 +207,7 @@ NewtonNorms ArrayNorms(const double* r, const double* dx, int n) {
   }
   double ss = t0 + t1;
   if (k < n) ss += r[k] * r[k];
+  result.squares = ss;
   out.residual_l2 = std::sqrt(ss);
   // A NaN entry, and only a NaN entry, makes the sum of squares NaN (its terms are >= 0 or +inf):
   // then the max-norm is NaN, so that a NaN residual always reaches Step's non-finite test (it could
@@ -243,7 +247,7 @@ NewtonNorms ArrayNorms(const double* r, const double* dx, int n) {
     }
     out.increment_max = std::isnan(sum) ? sum : m;
   }
-  return out;
+  return result;
 }
 
 NewtonNorms NewmarkSystem::Norms(const Eigen::VectorXd& r, const Eigen::VectorXd* dx) {

@@ -60,6 +60,13 @@ struct NewtonNorms {
 // One vectorised pass over r and dx (four lanes of partial sums and maxima), then a scan of the
 // lane(s) holding the maximum for its first index.
 NewtonNorms ArrayNorms(const double* r, const double* dx, int n);
+// ArrayNorms with the sum of squares itself (residual_l2 = sqrt(squares)): for systems that add the
+// squares of several segments (StrongCoupling::Norms, per line).
+struct SquaredNorms {
+  double squares = 0.0;
+  NewtonNorms norms;
+};
+SquaredNorms ArraySquaredNorms(const double* r, const double* dx, int n);
 
 // What the driver needs from a system with n unknown DOFs d (and prescribed boundary motion it
 // handles itself). All arrays have length num_dofs().
