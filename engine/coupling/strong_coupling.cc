@@ -94,6 +94,7 @@ StrongCoupling::StrongCoupling(std::vector<LineSolver*> lines, std::vector<Vec3>
   P_.assign(n, Mat3::Zero());
   FPS_DEMAND(options_.seabed_tangent_refresh >= 0.0, "seabed tangent refresh " << options_.seabed_tangent_refresh);
   seabed_kt_.resize(n);
+  seabed_kt_nonzero_.resize(n);
   node_mass_.resize(n);
   refreshed_.assign(n, 0);
   for (int i : local_) {
@@ -103,6 +104,7 @@ StrongCoupling::StrongCoupling(std::vector<LineSolver*> lines, std::vector<Vec3>
     const LineModel& m = lines_[i]->model();
     const int nu = lines_[i]->num_dofs() / 3;
     seabed_kt_[i].assign(nu, Mat3::Zero());
+    seabed_kt_nonzero_[i].assign(nu, 0);
     node_mass_[i].assign(nu, 0.0);
     for (int u = 0; u < nu; ++u) {
       const int j = u + 1;
@@ -519,6 +521,7 @@ bool StrongCoupling::SeabedTangentStale(int i, const double* d, const double* v,
   const LineSolver& L = *lines_[i];
   const SeabedModel& sb = L.model().seabed;
   std::vector<Mat3>& kt = seabed_kt_[i];
+  std::vector<std::uint8_t>& nonzero = seabed_kt_nonzero_[i];
   const int nu = static_cast<int>(kt.size());
   if (!sb.enabled) return false;
   const double eta = options_.seabed_tangent_refresh;
@@ -526,6 +529,9 @@ bool StrongCoupling::SeabedTangentStale(int i, const double* d, const double* v,
   Vec3 g;
   Mat3 K;
   for (int u = 0; u < nu && !stale; ++u) {
+    // Off the seabed now (K = 0) and without a block in the factorisation: |K - kt| = 0, not stale
+    // (most nodes: skipped without forming K; the same answer as forming it).
+    if (!store && !nonzero[u] && !(d[3 * u + 2] < sb.z_m)) continue;
     const int j = u + 1;
     const Eigen::Map<const Vec3> x(d + 3 * u), vel(v + 3 * u);
     K.setZero();
@@ -535,6 +541,7 @@ bool StrongCoupling::SeabedTangentStale(int i, const double* d, const double* v,
     }
     if (store) {
       kt[u] = K;
+      nonzero[u] = !K.isZero(0.0);
     } else {
       stale = (K - kt[u]).cwiseAbs().maxCoeff() > eta * w.mass * node_mass_[i][u];
     }

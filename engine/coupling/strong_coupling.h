@@ -68,6 +68,7 @@
 // max |Δx_i|); the DOF vectors are this part's lines then the hull, and Norms reports the worst DOF
 // in the single-process numbering (system_offset).
 #include <array>
+#include <cstdint>
 #include <chrono>
 #include <limits>
 #include <memory>
@@ -283,6 +284,7 @@ class StrongCoupling final : public NewmarkSystem {
   // line's factorisation, and w_m m_j's mass m_j; the weights of the last tangent; per line, whether
   // the last Evaluate refreshed its tangent.
   std::vector<std::vector<Mat3>> seabed_kt_;
+  std::vector<std::vector<std::uint8_t>> seabed_kt_nonzero_;  // seabed_kt_[i][u] != 0
   std::vector<std::vector<double>> node_mass_;
   TangentWeights w_last_;
   bool have_w_last_ = false;
