@@ -5,6 +5,7 @@
 // before the faster factorisation (docs/performance.md §11): a BENCHMARK BASELINE only, so that old
 // and new run side by side in one process on the same matrices. Nothing outside this file uses it.
 #include "engine/solvers/block_tridiagonal.h"
+#include "engine/solvers/block_tridiagonal_twisted.h"
 
 #include <benchmark/benchmark.h>
 
@@ -388,6 +389,13 @@ BENCHMARK(BM_Solve<BlockTridiagonalLu<3>>)->Arg(100)->Arg(130)->Arg(1000);
 BENCHMARK(BM_Solve<reference::BlockTridiagonalLu3Section11>)->Arg(100)->Arg(130)->Arg(1000);
 BENCHMARK(BM_Factorize<BlockTridiagonalLu<3>>)->Arg(100)->Arg(130);
 BENCHMARK(BM_Factorize<reference::BlockTridiagonalLu3Section11>)->Arg(100)->Arg(130);
+
+// B = 3: the two-ended (twisted) LU against the Thomas LU above (docs/performance.md §21), at the case
+// study's line sizes (~50-200 blocks), pairs next to each other.
+BENCHMARK(BM_Solve<BlockTridiagonalLu<3>>)->Arg(50)->Arg(130)->Arg(200);
+BENCHMARK(BM_Solve<BlockTridiagonalTwistedLu<3>>)->Arg(50)->Arg(130)->Arg(200);
+BENCHMARK(BM_Factorize<BlockTridiagonalLu<3>>)->Arg(50)->Arg(130)->Arg(200);
+BENCHMARK(BM_Factorize<BlockTridiagonalTwistedLu<3>>)->Arg(50)->Arg(130)->Arg(200);
 
 // New and reference registered next to each other, so that each pair runs within seconds.
 #define FPS_BTD_BENCH(B)                                                                          \

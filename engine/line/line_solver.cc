@@ -28,6 +28,7 @@ LineSolver::LineSolver(const LineModel& model, const FluidField* fluid, const To
   SetSeabedSmoothing(model_.seabed.smoothing_fraction);
   J_.Resize(num_free_);
   lu_.Reserve(num_free_);
+  twisted_.Reserve(num_free_);
   for (auto* vec : {&work_d_, &work_v_, &work_a_, &work_i_, &work_g_, &work_r_})
     vec->setZero(3 * num_free_);
   if (model_.kinematics_interval_s > 0.0) {
@@ -351,7 +352,7 @@ bool LineSolver::Evaluate(const double* d, const double* v, const double* abar, 
   reference_force_ = std::max({max_node_weight_, 1e-3 * max_tension, 1.0});
   if (w == nullptr) return true;
   switch (tangent_mode_) {
-    case TangentMode::kLu: return lu_.Factorize(J_);
+    case TangentMode::kLu: return UsesTwistedLu() ? twisted_.Factorize(J_) : lu_.Factorize(J_);
     case TangentMode::kSymmetricLdlt: SymmetrizeTangent(); return ldlt_.Factorize(J_);
     case TangentMode::kSymmetricAssembleOnly: SymmetrizeTangent(); return true;
   }
@@ -437,7 +438,7 @@ LineStaticsResult LineSolver::SolveStatics(const StaticsSpec& spec, double t) {
       if (small_enough(rn)) return true;
       ++*iterations;
       work_r_ = -work_g_;
-      lu_.Solve(work_r_.data());
+      Solve(work_r_.data());  // the factorisation Evaluate made (top_coupled_ is false here)
       // A cap on the increment keeps a far-from-equilibrium start from throwing nodes across the
       // seabed; 10 m is large against the catenary start's error and small against the line.
       const double inc = work_r_.cwiseAbs().maxCoeff();

@@ -12,6 +12,7 @@
 #include "engine/line/top_motion.h"
 #include "engine/line/truss_element.h"
 #include "engine/solvers/block_tridiagonal.h"
+#include "engine/solvers/block_tridiagonal_twisted.h"
 
 namespace fps::engine {
 
@@ -74,15 +75,25 @@ class LineSolver final : public NewmarkSystem {
   void Solve(double* rhs) override {
     if (tangent_mode_ == TangentMode::kSymmetricLdlt)
       ldlt_.Solve(rhs);
+    else if (UsesTwistedLu())
+      twisted_.Solve(rhs);
     else
       lu_.Solve(rhs);
   }
   double ReferenceForce() const override { return reference_force_; }
   void AcceptStep() override;
 
-  // The last assembled tangent and its factorisation (for tests and diagnostics).
+  // The last assembled tangent and its factorisation (for tests and diagnostics). factorization() is
+  // the block Thomas LU, which factorises the tangent when UsesTwistedLu() is false (top-coupled kLu).
   const BlockTridiagonalMatrix<3>& tangent() const { return J_; }
   const BlockTridiagonalLu<3>& factorization() const { return lu_; }
+  // kLu without top coupling (weak coupling, statics) factorises with the two-ended block LU
+  // (engine/solvers/block_tridiagonal_twisted.h, docs/performance.md §21): nothing there needs the last
+  // pivot to be the top node's Schur complement. SetTwistedLu(false) selects the Thomas LU instead
+  // (for tests and A/B measurements; outside the time loop).
+  bool UsesTwistedLu() const { return twisted_enabled_ && tangent_mode_ == TangentMode::kLu && !top_coupled_; }
+  void SetTwistedLu(bool enabled) { twisted_enabled_ = enabled; }
+  const BlockTridiagonalTwistedLu<3>& twisted_factorization() const { return twisted_; }
 
   // --- Strong coupling (coupling/coupled_system.h) ---
   // How the tangent is factorised after assembly. kLu: the exact (nonsymmetric) tangent, block LU.
@@ -157,6 +168,8 @@ class LineSolver final : public NewmarkSystem {
   BlockTridiagonalMatrix<3> J_;
   BlockTridiagonalLu<3> lu_;
   BlockTridiagonalLdlt<3> ldlt_;
+  BlockTridiagonalTwistedLu<3> twisted_;
+  bool twisted_enabled_ = true;
   bool top_coupled_ = false;
   bool top_free_ = false;        // EnableTopSpring: the top node is an unknown
   double top_spring_N_m_ = 0.0;  // its connection stiffness
