@@ -917,5 +917,27 @@ TEST(CouplingOptions, BadPerLineStepsAreReportedWithTheirLines) {
   }
 }
 
+// analysis.coupling.line_iterations (StcOptions::line_iterations): read, written back, a negative
+// count refused at its line.
+TEST(CouplingOptions, LineIterationsAreReadAndANegativeCountIsReported) {
+  const std::string dir = kSource + "/scenarios/verification";
+  const Scenario dflt = LoadScenarioText(DecayWith("", "{type: stc-condensed}"), "d.yaml", dir);
+  EXPECT_EQ(dflt.analysis.coupling.line_iterations, 2);
+  const Scenario a = LoadScenarioText(DecayWith("", "{type: stc-condensed, line_iterations: 5}"), "a.yaml", dir);
+  EXPECT_EQ(a.analysis.coupling.line_iterations, 5);
+  const Scenario again = LoadScenarioText(ExpandedScenarioYaml(a), "e.yaml", dir);
+  EXPECT_EQ(again.analysis.coupling.line_iterations, 5);
+  EXPECT_EQ(ScenarioHash(a), ScenarioHash(again));
+  try {
+    LoadScenarioText(DecayWith("", "{type: stc-condensed, line_iterations: -1}"), "bad.yaml", dir);
+    ADD_FAILURE() << "accepted line_iterations: -1";
+  } catch (const InputError& e) {
+    ASSERT_EQ(e.problems().size(), 1u) << e.what();
+    EXPECT_EQ(e.problems()[0].path, "analysis.coupling.line_iterations") << e.what();
+    EXPECT_GT(e.problems()[0].line, 0) << e.what();
+    EXPECT_NE(std::string(e.what()).find(">= 0"), std::string::npos) << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace fps::engine

@@ -454,6 +454,7 @@ void FloatingSystem::StartDynamics() {
   opt.hull_jacobian_once_per_step = an.coupling.hull_jacobian_per_step;
   opt.hull_jacobian_interval_steps = an.coupling.hull_jacobian_interval_steps;
   opt.seabed_tangent_refresh = an.coupling.seabed_tangent_refresh;
+  opt.line_iterations = an.coupling.line_iterations;
   for (const auto& l : scenario_.lines)
     if (l.dt_s > 0.0)
       throw InputError({InputProblem{l.source.path + ".dt_s",
@@ -607,7 +608,7 @@ std::vector<std::pair<std::string, double>> FloatingSystem::PhaseTimes() const {
   if (strong_) {
     const StcTimings& t = strong_->timings();
     return {{"line_evaluate_s", t.line_evaluate}, {"hull_s", t.hull}, {"reduction_s", t.reduction},
-            {"factorize_s", t.factorize}, {"solve_s", t.solve}};
+            {"factorize_s", t.factorize}, {"solve_s", t.solve}, {"line_iterations_s", t.nested}};
   }
   return {};
 }

@@ -90,6 +90,15 @@ StrongCoupling::StrongCoupling(std::vector<LineSolver*> lines, std::vector<Vec3>
     // The line's factorisation spans its unknowns, plus the top node with the constraint.
     ext_[i] = Eigen::VectorXd::Zero(lines_[i]->num_dofs() + (springs ? 0 : 3));
   }
+  FPS_DEMAND(options_.line_iterations >= 0, "line iterations " << options_.line_iterations);
+  nested_.assign(n, NestedLine{});
+  nest_in_.assign(n, Vec3::Zero());
+  nest_g_.assign(n, Vec3::Zero());
+  nest_ref_.assign(n, 0.0);
+  nest_x_.resize(n);
+  if (options_.line_iterations > 0 && options_.solver == StcSolver::kCondensed && !springs)
+    for (int i : local_)
+      if (!is_frame(i)) nest_x_[i] = Eigen::VectorXd::Zero(lines_[i]->num_dofs());
   k_w_.assign(n, 0.0);
   P_.assign(n, Mat3::Zero());
   FPS_DEMAND(options_.seabed_tangent_refresh >= 0.0, "seabed tangent refresh " << options_.seabed_tangent_refresh);
@@ -382,34 +391,9 @@ bool StrongCoupling::Evaluate(const double* d, const double* v, const double* ab
       }
       return;
     }
-    LineSolver& L = *lines_[i];
-    L.SetTopKinematics(p.x, p.v, p.a);
-    const TangentWeights* wl = w;
+    lines_[i]->SetTopKinematics(p.x, p.v, p.a);
     refreshed_[i] = 0;
-    if (w == nullptr && refresh_on && have_w_last_ && SeabedTangentStale(i, d + o, v + o, w_last_, false)) {
-      wl = &w_last_;
-      refreshed_[i] = 1;
-    }
-    line_ok_[i] = L.Evaluate(d + o, v + o, abar + o, inertia + o, force + o, wl) ? 1 : 0;
-    if (wl != nullptr && line_ok_[i]) {
-      if (refresh_on) SeabedTangentStale(i, d + o, v + o, *wl, /*store=*/true);
-      T_[i] = h_.PointJacobian(fairleads_[i]);
-      k_w_[i] = wl->force_x * k_conn_[i];
-      if (condensed) {
-        const Mat3& S = L.tangent_mode() == LineSolver::TangentMode::kLu ? L.factorization().LastPivot()
-                                                                          : L.ldlt().LastPivot();
-        if (L.top_free()) {
-          // S here is the top node's pivot S_i + k I (see the header): k I − k² P = series springs.
-          P_[i] = S.inverse();
-          const double k = k_w_[i];
-          Mat3 C = k * Mat3::Identity() - (k * k) * P_[i];
-          if (options_.symmetric) C = (0.5 * (C + C.transpose())).eval();  // round-off only
-          S_[i] = T_[i].transpose() * C * T_[i];
-        } else {
-          S_[i] = T_[i].transpose() * S * T_[i];
-        }
-      }
-    }
+    line_ok_[i] = EvaluateTrussLine(i, d, v, abar, inertia, force, w, refresh_on) ? 1 : 0;
   });
   timings_.line_evaluate += Seconds(t0, Clock::now());
   for (int i : local_) {
@@ -509,6 +493,214 @@ bool StrongCoupling::Evaluate(const double* d, const double* v, const double* ab
     timings_.factorize += Seconds(t3, Clock::now());
   }
   return factored;
+}
+
+bool StrongCoupling::EvaluateTrussLine(int i, const double* d, const double* v, const double* abar, double* inertia,
+                                       double* force, const TangentWeights* w, bool refresh_on) {
+  LineSolver& L = *lines_[i];
+  const int o = offset_[i];
+  const TangentWeights* wl = w;
+  if (w == nullptr && refresh_on && have_w_last_ && SeabedTangentStale(i, d + o, v + o, w_last_, false)) {
+    wl = &w_last_;
+    refreshed_[i] = 1;
+  }
+  const bool ok = L.Evaluate(d + o, v + o, abar + o, inertia + o, force + o, wl);
+  if (wl != nullptr && ok) {
+    if (refresh_on) SeabedTangentStale(i, d + o, v + o, *wl, /*store=*/true);
+    T_[i] = h_.PointJacobian(fairleads_[i]);
+    k_w_[i] = wl->force_x * k_conn_[i];
+    if (options_.solver == StcSolver::kCondensed) {
+      const Mat3& S = L.tangent_mode() == LineSolver::TangentMode::kLu ? L.factorization().LastPivot()
+                                                                        : L.ldlt().LastPivot();
+      if (L.top_free()) {
+        // S here is the top node's pivot S_i + k I (see the header): k I − k² P = series springs.
+        P_[i] = S.inverse();
+        const double k = k_w_[i];
+        Mat3 C = k * Mat3::Identity() - (k * k) * P_[i];
+        if (options_.symmetric) C = (0.5 * (C + C.transpose())).eval();  // round-off only
+        S_[i] = T_[i].transpose() * C * T_[i];
+      } else {
+        S_[i] = T_[i].transpose() * S * T_[i];
+      }
+    }
+  }
+  return ok;
+}
+
+StrongCoupling::NestedLine StrongCoupling::RefineLine(int i, const NewmarkIterate& it, double tolerance_N,
+                                                      bool refresh_on) {
+  NestedLine out;
+  if (is_frame(i) || lines_[i]->top_free()) return out;
+  LineSolver& L = *lines_[i];
+  const int n = L.num_dofs(), o = offset_[i];
+  double* const d = it.d + o;
+  double* const v = it.v + o;
+  double* const a = it.a + o;
+  double* const abar = it.abar + o;
+  const double* const in = it.inertia + o;
+  const double* const f = it.force + o;
+  const double* const an = it.an + o;
+  const double* const gn = it.gn + o;
+  const double af = it.alpha_f, caf = 1.0 - af, am = it.alpha_m, cam = 1.0 - am;
+  double* const e = ext_[i].data();  // n + 3: the line's unknowns, then its top node
+  double* const x = nest_x_[i].data();
+  // e = -r_i = -(M abar + (1 - alpha_f) G + alpha_f G_n) on the line's rows, as Step forms it; returns
+  // ‖r_i‖₂² and sets max |r_i|.
+  double rmax = 0.0;
+  auto negated_residual = [&] {
+    double sq = 0.0;
+    rmax = 0.0;
+    for (int j = 0; j < n; ++j) {
+      e[j] = -(in[j] + caf * f[j] + af * gn[j]);
+      sq += e[j] * e[j];
+      rmax = std::max(rmax, std::abs(e[j]));
+    }
+    return sq;
+  };
+  double l2_prev = std::sqrt(negated_residual());
+  if (!(rmax > tolerance_N) || !std::isfinite(l2_prev)) return out;  // passes (a NaN: Step's test)
+  refreshed_[i] = 0;
+  const bool lu = L.tangent_mode() == LineSolver::TangentMode::kLu;
+  for (int k = 0; k < options_.line_iterations; ++k) {
+    // δx_I = K_II⁻¹ (−r_I): the condensed factorisation's forward sweep with a zero top block, then its
+    // back substitution from δx_f = 0 (the top held at the hull's iterate).
+    e[n] = e[n + 1] = e[n + 2] = 0.0;
+    if (lu)
+      L.factorization().ForwardSubstitute(e);
+    else
+      L.ldlt().ForwardSubstitute(e);
+    e[n] = e[n + 1] = e[n + 2] = 0.0;
+    if (lu)
+      L.factorization().BackSubstituteFromLast(e);
+    else
+      L.ldlt().BackSubstituteFromLast(e);
+    double* const step = it.increment + o;
+    for (int j = 0; j < n; ++j) {  // Step's correction on the line's DOFs, and the iteration's increment
+      x[j] = e[j];
+      d[j] += x[j];
+      a[j] += it.da_dd * x[j];
+      v[j] += it.dv_dd * x[j];
+      abar[j] = cam * a[j] + am * an[j];
+      step[j] += x[j];
+    }
+    ++out.corrections;
+    if (!EvaluateTrussLine(i, it.d, it.v, it.abar, it.inertia, it.force, nullptr, refresh_on)) {
+      out.ok = false;
+      return out;
+    }
+    const double l2 = std::sqrt(negated_residual());
+    if (!(l2 < l2_prev)) {
+      // Not a descent for the line: back to the state before this correction.
+      for (int j = 0; j < n; ++j) {
+        d[j] -= x[j];
+        a[j] -= it.da_dd * x[j];
+        v[j] -= it.dv_dd * x[j];
+        abar[j] = cam * a[j] + am * an[j];
+        step[j] -= x[j];
+      }
+      out.undone = true;
+      out.ok = EvaluateTrussLine(i, it.d, it.v, it.abar, it.inertia, it.force, nullptr, false);
+      return out;
+    }
+    l2_prev = l2;
+    if (rmax <= tolerance_N) break;
+  }
+  return out;
+}
+
+RefineStatus StrongCoupling::Refine(const NewmarkIterate& it) {
+  if (options_.line_iterations == 0 || options_.solver != StcSolver::kCondensed || !have_w_last_)
+    return RefineStatus::kUnchanged;
+  const auto t0 = Clock::now();
+  // Every line against the same tolerance, the test's at the iterate as evaluated.
+  const double tol = it.residual_tolerance * ReferenceForce();
+  // Only where the hull's rows pass (as Norms scales them): otherwise the system needs a
+  // whole-system correction anyway, and the lines' own ones would be spent before it.
+  {
+    const double af = it.alpha_f;
+    double hull_max = 0.0;
+    for (int k = 0; k < 6; ++k) {
+      const int j = hull_offset_ + k;
+      const double r = it.inertia[j] + (1.0 - af) * it.force[j] + af * it.gn[j];
+      hull_max = std::max(hull_max, std::abs(r) / (k < 3 ? 1.0 : hull_gyration_m_[k - 3]));
+    }
+    if (!(hull_max <= tol)) return RefineStatus::kUnchanged;
+  }
+  const bool refresh_on = options_.seabed_tangent_refresh > 0.0;
+  runner_->ForEach(static_cast<int>(local_.size()), [&](int k) {
+    const int i = local_[k];
+    nested_[i] = RefineLine(i, it, tol, refresh_on);
+    if (nested_[i].corrections > 0) {
+      nest_in_[i] = lines_[i]->top_inertia();
+      nest_g_[i] = lines_[i]->top_g();
+      nest_ref_[i] = lines_[i]->ReferenceForce();
+    }
+  });
+  if (reduction_ != nullptr) {
+    // Every line's outcome: slot = corrections (−1: an evaluation failed), undone, refreshed, and of a
+    // nested line its top reaction (3 + 3), reference force and S_i (36, column-major).
+    Exchange(
+        46,
+        [&](int i, double* x) {
+          const NestedLine& nl = nested_[i];
+          x[0] = nl.ok ? nl.corrections : -1.0;
+          x[1] = nl.undone ? 1.0 : 0.0;
+          x[2] = refreshed_[i] ? 1.0 : 0.0;
+          Vec3::Map(x + 3) = nest_in_[i];
+          Vec3::Map(x + 6) = nest_g_[i];
+          x[9] = nest_ref_[i];
+          Mat6::Map(x + 10) = S_[i];
+        },
+        [&](int i, const double* x) {
+          NestedLine& nl = nested_[i];
+          nl.ok = x[0] >= 0.0;
+          nl.corrections = nl.ok ? static_cast<int>(x[0]) : 1;
+          nl.undone = x[1] != 0.0;
+          if (nl.corrections == 0) return;
+          refreshed_[i] = x[2] != 0.0 ? 1 : 0;
+          nest_in_[i] = Eigen::Map<const Vec3>(x + 3);
+          nest_g_[i] = Eigen::Map<const Vec3>(x + 6);
+          nest_ref_[i] = x[9];
+          S_[i] = Eigen::Map<const Mat6>(x + 10);
+        });
+  }
+  // In line order: the hull's rows gain T_iᵀ ΔR_i of every refined line (its reaction's change).
+  bool any = false, refactor = false;
+  for (int i = 0; i < num_lines(); ++i) {
+    const NestedLine& nl = nested_[i];
+    if (nl.corrections == 0) continue;
+    if (!nl.ok) {
+      failed_line_ = i;
+      timings_.nested += Seconds(t0, Clock::now());
+      return RefineStatus::kFailed;
+    }
+    any = true;
+    ++timings_.nested_lines;
+    timings_.nested_corrections += nl.corrections + (nl.undone ? 1 : 0);
+    timings_.nested_undone += nl.undone ? 1 : 0;
+    Eigen::Map<Vec6>(it.inertia + hull_offset_) += h_.GeneralizedForce(fairleads_[i], nest_in_[i] - top_in_[i]);
+    Eigen::Map<Vec6>(it.force + hull_offset_) += h_.GeneralizedForce(fairleads_[i], nest_g_[i] - top_g_[i]);
+    top_in_[i] = nest_in_[i];
+    top_g_[i] = nest_g_[i];
+    ref_[i] = nest_ref_[i];
+    if (refreshed_[i]) {
+      refactor = true;
+      ++timings_.seabed_refreshes;
+    }
+  }
+  if (any) {
+    line_force_.setZero();
+    line_moment_.setZero();
+    for (int i = 0; i < num_lines(); ++i) {  // as Evaluate
+      const Vec3 F = -(top_in_[i] + top_g_[i]);
+      line_force_ += F;
+      line_moment_ += (h_.A.transpose() * fairleads_[i]).cross(F);
+      if (is_frame(i)) line_moment_ -= top_min_[i] + top_mg_[i];
+    }
+  }
+  timings_.nested += Seconds(t0, Clock::now());
+  if (refactor && !FactorizeReducedHull()) return RefineStatus::kFailed;
+  return any ? RefineStatus::kRefined : RefineStatus::kUnchanged;
 }
 
 bool StrongCoupling::SeabedTangentStale(int i, const double* d, const double* v, const TangentWeights& w,

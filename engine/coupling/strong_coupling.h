@@ -129,6 +129,20 @@ struct StcOptions {
   // the touchdown band; the old factorisation then throws the node through the seabed and back
   // (docs/performance.md §19). Only the Newton matrix changes, never the residual.
   double seabed_tangent_refresh = 0.1;
+  // Nested line iterations (condensed solver, truss lines with the constraint connection; 0 = off): at most this many Newton corrections of a line on its own per whole-system
+  // iteration (NewmarkSystem::Refine). When the system's iterate failed the convergence test while
+  // the hull's own residual rows pass the residual test, every line whose own rows fail it is
+  // corrected with the hull held at the iterate and its top following it: line i solves
+  // K_II δx_I = −r_I with its own factorisation (the condensed one: the forward sweep with a zero
+  // top block, the back substitution from δx_f = 0), d, v, a of its DOFs move by the Newmark
+  // relations, and the line alone is evaluated again (the seabed refresh above applies), until its
+  // rows pass; a correction that does not lower ‖r_i‖₂ is undone. The hull's residual changes only
+  // through the line's top reaction, by T_iᵀ ΔR_i = GeneralizedForce(X_f, ΔR_i), added to its rows
+  // without evaluating the hull. The refined iterate then takes the whole-system test (residual,
+  // increment from the last iterate including the lines' own corrections, θ): the converged state
+  // meets the same tests as without nesting. Lines over processes: each part nests its lines, and
+  // one exchange in Refine gives every part every line's outcome (the same bits as one process).
+  int line_iterations = 2;
 };
 
 // Per-phase wall times [s], summed over the run.
@@ -144,6 +158,10 @@ struct StcTimings {
   long seabed_refreshes = 0;   // line tangents refreshed by StcOptions::seabed_tangent_refresh
   double exchange = 0.0;    // in StcReduction::GatherLines (lines over processes; waiting included)
   long exchanges = 0;
+  double nested = 0.0;      // StcOptions::line_iterations: the lines' own corrections and evaluations
+  long nested_lines = 0;        // line refinements (a line corrected on its own in one Refine)
+  long nested_corrections = 0;  // their corrections (each one line evaluation)
+  long nested_undone = 0;       // corrections undone (the line's residual did not fall)
 };
 
 class StrongCoupling final : public NewmarkSystem {
@@ -219,6 +237,8 @@ class StrongCoupling final : public NewmarkSystem {
   // in most steps, while a rotation of 1e-6 rad (3e-5 m at a fairlead 30 m away) passed.
   NewtonNorms Norms(const Eigen::VectorXd& r, const Eigen::VectorXd* dx) override;
   bool AllFinite(const Eigen::VectorXd& x) override;
+  // StcOptions::line_iterations.
+  RefineStatus Refine(const NewmarkIterate& iterate) override;
 
   // Floor of r_k (a point-mass hull would otherwise give 0).
   static constexpr double kMinGyrationRadius_m = 1.0;
@@ -236,6 +256,18 @@ class StrongCoupling final : public NewmarkSystem {
   // (the line's own DOF arrays) with weights w, compared with seabed_kt_[i] (true: stale); with
   // store, written there instead (after a tangent). No allocation.
   bool SeabedTangentStale(int i, const double* d, const double* v, const TangentWeights& w, bool store);
+  // Evaluate's part for truss line i (its top kinematics set): the line's Evaluate at the system
+  // arrays d ... force (offset here), with the seabed refresh when refresh_on (sets refreshed_[i]),
+  // and after a tangent its T_i, k_w_, S_i. False if the line's factorisation failed.
+  bool EvaluateTrussLine(int i, const double* d, const double* v, const double* abar, double* inertia,
+                         double* force, const TangentWeights* w, bool refresh_on);
+  // StcOptions::line_iterations: line i's own corrections within Refine (see there).
+  struct NestedLine {
+    int corrections = 0;     // 0: the line passed (or cannot be nested) and is unchanged
+    bool ok = true;          // its evaluations succeeded
+    bool undone = false;     // its last correction was undone
+  };
+  NestedLine RefineLine(int i, const NewmarkIterate& it, double tolerance_N, bool refresh_on);
   // The condensed hull matrix K_hh + Σ S_i (line order) and its LU; false if singular or not finite.
   bool FactorizeReducedHull();
   void BuildGlobalPattern();
@@ -278,6 +310,10 @@ class StrongCoupling final : public NewmarkSystem {
   std::vector<Mat3> P_;                                  // per line (S_i + k I)⁻¹ (connection elements)
   double reduced_rcond_ = 0.0;
   std::vector<Eigen::VectorXd> ext_;                     // per line extended work vector
+  std::vector<Eigen::VectorXd> nest_x_;                  // per line its last nested correction
+  std::vector<NestedLine> nested_;                       // per line the last Refine's
+  std::vector<Vec3> nest_in_, nest_g_;                   // per nested line its new top reaction
+  std::vector<double> nest_ref_;                         // and reference force
   std::vector<char> line_ok_;
   // StcOptions::seabed_tangent_refresh: per line, per unknown node, the seabed tangent block in the
   // line's factorisation, and w_m m_j's mass m_j; the weights of the last tangent; per line, whether

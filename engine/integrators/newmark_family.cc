@@ -420,6 +420,7 @@ StepResult NewmarkIntegrator::Step(double dt) {
         it > 0 && newton_.reuse_contraction > 0.0 && norm2 <= newton_.reuse_contraction * last_norm2;
     // θ = |r_k|_2 / |r_{k-1}|_2 (0 for an exact solution; +inf from a zero residual that grew).
     const double theta = it == 0 ? 0.0 : (norm2 == 0.0 ? 0.0 : (last_norm2 > 0.0 ? norm2 / last_norm2 : kInf));
+    const double prev_norm2 = last_norm2;
     last_norm2 = norm2;
     const double rmax = norms.residual_max;
     const double fref = sys_->ReferenceForce();
@@ -439,8 +440,60 @@ StepResult NewmarkIntegrator::Step(double dt) {
     if (newton_.convergence_test == NewtonSettings::ConvergenceTest::kContractionEstimate &&
         !backtracked && theta <= NewtonSettings::kMaxTrustedContraction)
       error_estimate = theta / (1.0 - theta) * inc;
+    // The system's own refinement of an iterate that failed the test (NewmarkSystem::Refine): the
+    // refined iterate is then this iteration's iterate, and the test is taken again on it, the same
+    // test: its residual, the increment that led to it from the last iterate (the correction plus
+    // the system's own moves, which Refine adds to step_) and θ from its residual. The
+    // tangent-reuse decision (contracting, above) stays that of the whole-system correction.
+    bool refined = false;
+    if (it > 0 && !(error_estimate <= newton_.displacement_tolerance &&
+                    res.residual_norm <= newton_.residual_tolerance)) {
+      NewmarkIterate iterate;
+      iterate.d = d;
+      iterate.v = v;
+      iterate.a = a;
+      iterate.abar = abar;
+      iterate.inertia = inertia_.data();
+      iterate.force = force_.data();
+      iterate.increment = step_.data();
+      iterate.an = an;
+      iterate.gn = gn;
+      iterate.da_dd = da_dd;
+      iterate.dv_dd = dv_dd;
+      iterate.alpha_m = am;
+      iterate.alpha_f = af;
+      iterate.residual_tolerance = newton_.residual_tolerance;
+      const RefineStatus refine = sys_->Refine(iterate);
+      if (refine == RefineStatus::kFailed) {
+        res.status = StepResult::Status::kSingular;
+        break;
+      }
+      if (refine == RefineStatus::kRefined) {
+        refined = true;
+        ++refinements_;
+        negated_residual();
+        norms = sys_->Norms(r_, &step_);
+        inc = norms.increment_max;
+        const double n2 = norms.residual_l2;
+        const double th = n2 == 0.0 ? 0.0 : (prev_norm2 > 0.0 ? n2 / prev_norm2 : kInf);
+        last_norm2 = n2;
+        res.residual_norm = norms.residual_max / sys_->ReferenceForce();
+        res.worst_dof = norms.worst_dof;
+        res.increment_norm = inc;
+        history_.back() = res.residual_norm;
+        if (!std::isfinite(norms.residual_max)) {
+          res.status = StepResult::Status::kNonFinite;
+          break;
+        }
+        error_estimate = inc;
+        if (newton_.convergence_test == NewtonSettings::ConvergenceTest::kContractionEstimate &&
+            !backtracked && th <= NewtonSettings::kMaxTrustedContraction)
+          error_estimate = th / (1.0 - th) * inc;
+      }
+    }
     if (it > 0 && error_estimate <= newton_.displacement_tolerance &&
         res.residual_norm <= newton_.residual_tolerance) {
+      if (refined) ++refined_convergences_;
       res.status = StepResult::Status::kConverged;
       g_.swap(force_);  // g_ = G(d_{n+1}, v_{n+1}, t_{n+1}); force_ is rewritten before any use
       t_ = t_new;

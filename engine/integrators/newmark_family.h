@@ -61,6 +61,30 @@ struct NewtonNorms {
 // lane(s) holding the maximum for its first index.
 NewtonNorms ArrayNorms(const double* r, const double* dx, int n);
 
+// A Newton iterate of NewmarkIntegrator::Step as NewmarkSystem::Refine sees it (arrays of length
+// num_dofs()): the state d, v, a, abar = (1 - alpha_m) a + alpha_m a_n, Evaluate's inertia =
+// M(d) abar and force = G(d, v, t) at it, whose residual is r = inertia + (1 - alpha_f) force +
+// alpha_f g_n, and the increment that led to it from the last iterate. A correction x of some DOFs
+// keeps them on the Newmark update as Step's own does, and joins the increment:
+//   d += x,  a += da_dd x,  v += dv_dd x,  abar = (1 - alpha_m) a + alpha_m a_n,  increment += x
+// (da_dd = 1/(beta dt^2), dv_dd = gamma/(beta dt)).
+struct NewmarkIterate {
+  double* d = nullptr;
+  double* v = nullptr;
+  double* a = nullptr;
+  double* abar = nullptr;
+  double* inertia = nullptr;
+  double* force = nullptr;
+  double* increment = nullptr;
+  const double* an = nullptr;  // a_n
+  const double* gn = nullptr;  // G(d_n, v_n, t_n)
+  double da_dd = 0.0, dv_dd = 0.0, alpha_m = 0.0, alpha_f = 0.0;
+  double residual_tolerance = 0.0;  // Step's residual test, relative to ReferenceForce()
+};
+
+// What NewmarkSystem::Refine did to the iterate.
+enum class RefineStatus { kUnchanged, kRefined, kFailed };
+
 // What the driver needs from a system with n unknown DOFs d (and prescribed boundary motion it
 // handles itself). All arrays have length num_dofs().
 class NewmarkSystem {
@@ -86,6 +110,19 @@ class NewmarkSystem {
   virtual NewtonNorms Norms(const Eigen::VectorXd& r, const Eigen::VectorXd* dx);
   // Whether every entry of x is finite (on every part of a split system).
   virtual bool AllFinite(const Eigen::VectorXd& x) { return x.allFinite(); }
+  // Optional partitioned refinement of an iterate (default: none). Step calls it at an iteration
+  // k >= 1 that failed the convergence test, before it iterates again: the system may correct some
+  // of its DOFs on its own (StrongCoupling's nested line iterations), keeping them on the Newmark
+  // update and adding its corrections to the increment (NewmarkIterate), and leaving in inertia and
+  // force what Evaluate would give at the new iterate (the same values to round-off; a
+  // factorisation it changes must stay usable by Solve). kRefined: the refined iterate is the
+  // iteration's iterate; Step takes the same convergence test on it (its residual, its increment
+  // from the last iterate, θ from its residual). kFailed: an evaluation or factorisation failed
+  // (the step fails as a singular one).
+  virtual RefineStatus Refine(const NewmarkIterate& iterate) {
+    (void)iterate;
+    return RefineStatus::kUnchanged;
+  }
 };
 
 struct NewtonSettings {
@@ -166,6 +203,10 @@ class NewmarkIntegrator {
   // Tangent assemblies + factorisations so far (Step's Evaluate calls with weights), for tests and
   // reports of NewtonSettings::keep_tangent.
   long long factorisations() const { return factorisations_; }
+  // Iterations so far in which the system refined the iterate (NewmarkSystem::Refine), and of those
+  // the ones that then passed the convergence test.
+  long long refinements() const { return refinements_; }
+  long long refined_convergences() const { return refined_convergences_; }
   // The extrapolation order the last Step's predictor used: 0 = constant acceleration, 1 = linear,
   // 2 = quadratic (NewtonSettings::predictor; lower after a fall-back).
   int predictor_order() const { return predictor_order_; }
@@ -192,6 +233,7 @@ class NewmarkIntegrator {
   bool tangent_valid_ = false;
   double tangent_dt_ = 0.0;
   long long factorisations_ = 0;
+  long long refinements_ = 0, refined_convergences_ = 0;
   // Predictor history (NewtonSettings::predictor): a_{n-1}, a_{n-2} of the last history_steps_
   // converged steps, all of size history_dt_.
   Eigen::VectorXd a_prev_, a_prev2_;

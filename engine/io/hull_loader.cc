@@ -730,6 +730,7 @@ void LoadCouplingSection(ProblemSink& sink, const YAML::Node& node, CouplingSpec
   m.ReadInt("hull_jacobian_interval_steps", c.hull_jacobian_interval_steps, Need::kOptional,
             Range::AtLeast(1, ">= 1"));
   m.ReadDouble("seabed_tangent_refresh", c.seabed_tangent_refresh, Need::kOptional, Range::NonNegative());
+  m.ReadInt("line_iterations", c.line_iterations, Need::kOptional, Range::AtLeast(0, ">= 0"));
   m.Finish();
   if (c.kind == CouplingKind::kStcGlobal && !c.symmetric_tangent)
     sink.Add("analysis.coupling.symmetric_tangent", m.MarkOf("symmetric_tangent"),
@@ -888,6 +889,7 @@ void WriteCouplingYaml(std::ostream& o, const CouplingSpec& c) {
   o << "    hull_jacobian: " << (c.hull_jacobian_per_step ? "per_step" : "per_iteration") << "\n";
   o << "    hull_jacobian_interval_steps: " << c.hull_jacobian_interval_steps << "\n";
   o << "    seabed_tangent_refresh: " << Num(c.seabed_tangent_refresh) << "\n";
+  o << "    line_iterations: " << c.line_iterations << "\n";
 }
 
 }  // namespace fps::engine

@@ -169,6 +169,9 @@ struct CouplingSpec {
   // its seabed contact tangent changed by more than this fraction of a node's inertia term (0 = off;
   // StcOptions::seabed_tangent_refresh).
   double seabed_tangent_refresh = 0.1;
+  // StC condensed: at most this many Newton corrections of a line on its own per whole-system
+  // iteration (0 = off; StcOptions::line_iterations).
+  int line_iterations = 2;
 };
 
 }  // namespace fps::engine

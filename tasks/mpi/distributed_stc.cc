@@ -36,6 +36,7 @@ void DistributedStrongCoupling::Start() {
   opt.hull_jacobian_once_per_step = an.coupling.hull_jacobian_per_step;
   opt.hull_jacobian_interval_steps = an.coupling.hull_jacobian_interval_steps;
   opt.seabed_tangent_refresh = an.coupling.seabed_tangent_refresh;
+  opt.line_iterations = an.coupling.line_iterations;
   std::vector<engine::LineSolver*> lines(sys_->num_lines(), nullptr);
   for (int i : exchange_->local_lines()) lines[i] = &sys_->line(i);
   strong_ = std::make_unique<engine::StrongCoupling>(lines, sys_->fairleads_body(), &sys_->hull_model(),
