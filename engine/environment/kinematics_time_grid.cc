@@ -4,6 +4,7 @@
 #include <array>
 #include <bit>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <utility>
 
@@ -15,23 +16,29 @@ namespace fps::engine {
 
 namespace {
 
+// The sample rows (SampleArrays::values, kValues of them) and EvaluateFused's 7 output rows are
+// n + kRowPad doubles apart (stride): HermiteRunsBody may run up to 7 doubles (an AVX-512 vector
+// less one) past a run's end.
+constexpr std::size_t kRowPad = 8;
+std::size_t RowStride(std::size_t n) { return n + kRowPad; }
+
 // Output row r of 7 (u x, y, z, a x, y, z, η) for points [begin, end): with f the sample's value
 // (SampleArrays row r, or 12 for η) and f' its rate (row r + 6, or 13),
 //   out = ((h00 f(T_k) + h10 f'(T_k)) + h01 f(T_{k+1})) + h11 f'(T_{k+1}),
 // the operations and order of Evaluate's Eigen expressions; -ffp-contract=off keeps every variant
 // from fusing them, so each gives the same bits.
-[[gnu::always_inline]] inline void HermiteRowsBody(const double* s0, const double* s1, std::size_t n,
+[[gnu::always_inline]] inline void HermiteRowsBody(const double* s0, const double* s1, std::size_t stride,
                                                    std::size_t begin, std::size_t end,
                                                    const KinematicsTimeGrid::HermiteWeights& w,
                                                    double* out) {
   const double h00 = w.h00, h10 = w.h10, h01 = w.h01, h11 = w.h11;
   for (std::size_t r = 0; r < 7; ++r) {
     const std::size_t f = r < 6 ? r : 12, d = r < 6 ? r + 6 : 13;
-    const double* __restrict p0 = s0 + f * n;
-    const double* __restrict p1 = s0 + d * n;
-    const double* __restrict q0 = s1 + f * n;
-    const double* __restrict q1 = s1 + d * n;
-    double* __restrict o = out + r * n;
+    const double* __restrict p0 = s0 + f * stride;
+    const double* __restrict p1 = s0 + d * stride;
+    const double* __restrict q0 = s1 + f * stride;
+    const double* __restrict q1 = s1 + d * stride;
+    double* __restrict o = out + r * stride;
     for (std::size_t i = begin; i < end; ++i) o[i] = h00 * p0[i] + h10 * p1[i] + h01 * q0[i] + h11 * q1[i];
   }
 }
@@ -55,110 +62,85 @@ void HermiteRowsBaseline(const double* s0, const double* s1, std::size_t n, std:
 }
 #endif
 
-// The adaptive path's per-point weights (rows h00, h10, h01, h11 of w, n doubles apart):
-// s = clamp((t - T_a)/L, 0, 1), r = 1 - s, then Weights(s, L)'s expressions in their order.
-[[gnu::always_inline]] inline void PointWeightsBody(const double* start_s, const double* length_s,
-                                                    double t_s, std::size_t n, std::size_t begin,
-                                                    std::size_t end, double* w) {
-  const double* __restrict ta = start_s;
-  const double* __restrict len = length_s;
-  double* __restrict h00 = w;
-  double* __restrict h10 = w + n;
-  double* __restrict h01 = w + 2 * n;
-  double* __restrict h11 = w + 3 * n;
-  for (std::size_t i = begin; i < end; ++i) {
-    const double L = len[i];
-    const double q = (t_s - ta[i]) / L;
-    const double s = q < 0.0 ? 0.0 : (1.0 < q ? 1.0 : q);  // std::clamp(q, 0, 1)
-    const double r = 1.0 - s;
-    h00[i] = (1.0 + 2.0 * s) * r * r;
-    h10[i] = L * s * r * r;
-    h01[i] = s * s * (3.0 - 2.0 * s);
-    h11[i] = -(L * s * s * r);
+// The adaptive path's rows, one run of points at a time (KinematicsTimeGrid::Run: consecutive active
+// points sharing their interval [T_a, T_a + L], so sharing s and the weights): per run
+//   s = clamp((t - T_a)/L, 0, 1), (h00, h10, h01, h11) = Weights(s, L),
+// once, then out = ((h00 f(T_k) + h10 f'(T_k)) + h01 f(T_{k+1})) + h11 f'(T_{k+1}) (HermiteRowsBody's
+// sum) for the run's points, W at a time with the weights broadcast (GCC vector extensions: each lane
+// the scalar IEEE operations in that order; -ffp-contract=off keeps them unfused). Evaluate computes
+// the same s and Weights(s, L) per point, so these are its bits. A run is done in whole vectors: its
+// last one may cover up to W - 1 points past its end, which hold a later run's points (written again
+// by that run, after this one), or inactive or padding points (whose rows nobody reads); the rows are
+// kRowPad >= W - 1 doubles longer than n, so every access is inside them.
+typedef double Vec2d __attribute__((vector_size(2 * sizeof(double))));
+typedef double Vec4d __attribute__((vector_size(4 * sizeof(double))));
+typedef double Vec8d __attribute__((vector_size(8 * sizeof(double))));
+template <typename V>
+[[gnu::always_inline]] inline void HermiteRunsBody(const double* s0, const double* s1, std::size_t stride,
+                                                   const KinematicsTimeGrid::Run* runs, std::size_t count,
+                                                   double t_s, double* out) {
+  constexpr std::size_t W = sizeof(V) / sizeof(double);
+  static_assert(W >= 1 && W - 1 <= kRowPad);
+  for (std::size_t j = 0; j < count; ++j) {
+    const KinematicsTimeGrid::Run& run = runs[j];
+    const std::size_t begin = run.begin, end = run.end;
+    const double s = std::clamp((t_s - run.start_s) / run.length_s, 0.0, 1.0);
+    const KinematicsTimeGrid::HermiteWeights w = KinematicsTimeGrid::Weights(s, run.length_s);
+    // The weights in every lane (1 · h = h exactly, signed zeros included).
+    const V one = V{} + 1.0;
+    const V h00 = one * w.h00, h10 = one * w.h10, h01 = one * w.h01, h11 = one * w.h11;
+    for (std::size_t r = 0; r < 7; ++r) {
+      const std::size_t f = r < 6 ? r : 12, d = r < 6 ? r + 6 : 13;
+      const double* p0 = s0 + f * stride;
+      const double* p1 = s0 + d * stride;
+      const double* q0 = s1 + f * stride;
+      const double* q1 = s1 + d * stride;
+      double* o = out + r * stride;
+      for (std::size_t i = begin; i < end; i += W) {
+        V a, b, c, e;
+        std::memcpy(&a, p0 + i, sizeof a);
+        std::memcpy(&b, p1 + i, sizeof b);
+        std::memcpy(&c, q0 + i, sizeof c);
+        std::memcpy(&e, q1 + i, sizeof e);
+        const V v = h00 * a + h10 * b + h01 * c + h11 * e;
+        std::memcpy(o + i, &v, sizeof v);
+      }
+    }
   }
 }
 
-// HermiteRowsBody with per-point weights (rows of w as PointWeightsBody writes them).
-[[gnu::always_inline]] inline void HermiteRowsPerPointBody(const double* s0, const double* s1,
-                                                           std::size_t n, std::size_t begin,
-                                                           std::size_t end, const double* w,
-                                                           double* out) {
-  const double* __restrict h00 = w;
-  const double* __restrict h10 = w + n;
-  const double* __restrict h01 = w + 2 * n;
-  const double* __restrict h11 = w + 3 * n;
-  for (std::size_t r = 0; r < 7; ++r) {
-    const std::size_t f = r < 6 ? r : 12, d = r < 6 ? r + 6 : 13;
-    const double* __restrict p0 = s0 + f * n;
-    const double* __restrict p1 = s0 + d * n;
-    const double* __restrict q0 = s1 + f * n;
-    const double* __restrict q1 = s1 + d * n;
-    double* __restrict o = out + r * n;
-    for (std::size_t i = begin; i < end; ++i)
-      o[i] = h00[i] * p0[i] + h10[i] * p1[i] + h01[i] * q0[i] + h11[i] * q1[i];
-  }
-}
-
-void PointWeightsBaseline(const double* ta, const double* len, double t, std::size_t n, std::size_t b,
-                          std::size_t e, double* w) {
-  PointWeightsBody(ta, len, t, n, b, e, w);
-}
-void HermiteRowsPerPointBaseline(const double* s0, const double* s1, std::size_t n, std::size_t b,
-                                 std::size_t e, const double* w, double* out) {
-  HermiteRowsPerPointBody(s0, s1, n, b, e, w, out);
+void HermiteRunsBaseline(const double* s0, const double* s1, std::size_t stride, const KinematicsTimeGrid::Run* runs,
+                         std::size_t count, double t_s, double* out) {
+  HermiteRunsBody<Vec2d>(s0, s1, stride, runs, count, t_s, out);  // SSE2
 }
 #ifdef FPS_HAVE_X86_VARIANTS
-[[gnu::target("avx2")]] void PointWeightsAvx2(const double* ta, const double* len, double t, std::size_t n,
-                                              std::size_t b, std::size_t e, double* w) {
-  PointWeightsBody(ta, len, t, n, b, e, w);
+[[gnu::target("avx2")]] void HermiteRunsAvx2(const double* s0, const double* s1, std::size_t stride,
+                                             const KinematicsTimeGrid::Run* runs, std::size_t count, double t_s,
+                                             double* out) {
+  HermiteRunsBody<Vec4d>(s0, s1, stride, runs, count, t_s, out);
 }
-[[gnu::target("avx512f")]] void PointWeightsAvx512(const double* ta, const double* len, double t,
-                                                   std::size_t n, std::size_t b, std::size_t e, double* w) {
-  PointWeightsBody(ta, len, t, n, b, e, w);
-}
-[[gnu::target("avx2")]] void HermiteRowsPerPointAvx2(const double* s0, const double* s1, std::size_t n,
-                                                     std::size_t b, std::size_t e, const double* w,
-                                                     double* out) {
-  HermiteRowsPerPointBody(s0, s1, n, b, e, w, out);
-}
-[[gnu::target("avx512f")]] void HermiteRowsPerPointAvx512(const double* s0, const double* s1, std::size_t n,
-                                                          std::size_t b, std::size_t e, const double* w,
-                                                          double* out) {
-  HermiteRowsPerPointBody(s0, s1, n, b, e, w, out);
+[[gnu::target("avx512f")]] void HermiteRunsAvx512(const double* s0, const double* s1, std::size_t stride,
+                                                  const KinematicsTimeGrid::Run* runs, std::size_t count,
+                                                  double t_s, double* out) {
+  HermiteRunsBody<Vec8d>(s0, s1, stride, runs, count, t_s, out);
 }
 #endif
 
 }  // namespace
 
-void KinematicsTimeGrid::PointWeights(const double* start_s, const double* length_s, double t_s,
-                                      std::size_t n, std::size_t begin, std::size_t end, double* w) {
+void KinematicsTimeGrid::HermiteRuns(const double* s0, const double* s1, std::size_t stride, const Run* runs,
+                                     std::size_t count, double t_s, double* out) {
 #ifdef FPS_HAVE_X86_VARIANTS
   switch (ActiveVectorIsa()) {
     case VectorIsa::kAvx512:
-      return PointWeightsAvx512(start_s, length_s, t_s, n, begin, end, w);
+      return HermiteRunsAvx512(s0, s1, stride, runs, count, t_s, out);
     case VectorIsa::kAvx2:
-      return PointWeightsAvx2(start_s, length_s, t_s, n, begin, end, w);
+      return HermiteRunsAvx2(s0, s1, stride, runs, count, t_s, out);
     case VectorIsa::kBaseline:
       break;
   }
 #endif
-  PointWeightsBaseline(start_s, length_s, t_s, n, begin, end, w);
-}
-
-void KinematicsTimeGrid::HermiteRowsPerPoint(const double* s0, const double* s1, std::size_t n,
-                                             std::size_t begin, std::size_t end, const double* w,
-                                             double* out) {
-#ifdef FPS_HAVE_X86_VARIANTS
-  switch (ActiveVectorIsa()) {
-    case VectorIsa::kAvx512:
-      return HermiteRowsPerPointAvx512(s0, s1, n, begin, end, w, out);
-    case VectorIsa::kAvx2:
-      return HermiteRowsPerPointAvx2(s0, s1, n, begin, end, w, out);
-    case VectorIsa::kBaseline:
-      break;
-  }
-#endif
-  HermiteRowsPerPointBaseline(s0, s1, n, begin, end, w, out);
+  HermiteRunsBaseline(s0, s1, stride, runs, count, t_s, out);
 }
 
 void KinematicsTimeGrid::HermiteRows(const double* s0, const double* s1, std::size_t n,
@@ -185,13 +167,13 @@ KinematicsTimeGrid::KinematicsTimeGrid(double interval_s, std::size_t points)
   predicted_.assign(points, Vec3::Zero());
   state_.assign(points, WaveState{});
   for (SampleArrays* s : {&a0_, &a1_}) {
-    s->values.assign(SampleArrays::kValues * points, 0.0);
+    s->values.assign(SampleArrays::kValues * RowStride(points), 0.0);
     s->eta_known.assign(points, 1);
     s->zero.assign(points, 0);
   }
   active_.assign(points, 1);
   eta_known_.assign(points, 1);
-  fused_state_.assign(7 * points, 0.0);
+  fused_state_.assign(7 * RowStride(points), 0.0);
   segment_.assign(points, 0);
   class_depth_.assign(1, std::numeric_limits<double>::infinity());  // M = 1: class 0 only
   class_entries_.assign(1, 0);
@@ -214,7 +196,7 @@ KinematicsTimeGrid::KinematicsTimeGrid(double interval_s, std::size_t points, co
   class_.assign(points, 0);
   start_s_.assign(points, 0.0);
   length_s_.assign(points, interval_s);
-  weights_.assign(4 * points, 0.0);
+  runs_.assign(points, Run{});
   order_.assign(points, 0);
   compact_x_.assign(points, Vec3::Zero());
   compact_s_.assign(points, WaveSample{});
@@ -277,14 +259,14 @@ void KinematicsTimeGrid::Sample(const FluidField& field, std::span<const Vec3> p
   ++sample_passes_;
 }
 
-void KinematicsTimeGrid::StorePoint(const WaveSample& w, std::size_t i, std::size_t n, SampleArrays* out) {
+void KinematicsTimeGrid::StorePoint(const WaveSample& w, std::size_t i, std::size_t stride, SampleArrays* out) {
   double* v = out->values.data();
   const double vals[SampleArrays::kValues] = {w.u.x(),     w.u.y(),     w.u.z(),     w.a.x(),    w.a.y(),
                                               w.a.z(),     w.du_dt.x(), w.du_dt.y(), w.du_dt.z(), w.da_dt.x(),
                                               w.da_dt.y(), w.da_dt.z(), w.eta_m,     w.deta_dt};
   bool all_plus_zero = true;  // every value +0.0 (bit pattern 0)
   for (std::size_t k = 0; k < SampleArrays::kValues; ++k) {
-    v[k * n + i] = vals[k];
+    v[k * stride + i] = vals[k];
     all_plus_zero = all_plus_zero && std::bit_cast<std::uint64_t>(vals[k]) == 0;
   }
   out->eta_known[i] = w.eta_known ? 1 : 0;
@@ -292,8 +274,8 @@ void KinematicsTimeGrid::StorePoint(const WaveSample& w, std::size_t i, std::siz
 }
 
 void KinematicsTimeGrid::ToArrays(const std::vector<WaveSample>& in, SampleArrays* out) {
-  const std::size_t n = in.size();
-  for (std::size_t i = 0; i < n; ++i) StorePoint(in[i], i, n, out);
+  const std::size_t n = in.size(), stride = RowStride(n);
+  for (std::size_t i = 0; i < n; ++i) StorePoint(in[i], i, stride, out);
 }
 
 std::size_t KinematicsTimeGrid::active_points() const {
@@ -345,7 +327,7 @@ double KinematicsTimeGrid::EnterInterval(const FluidField& field, std::span<cons
 
 void KinematicsTimeGrid::EnterAdaptive(const FluidField& field, std::span<const Vec3> x,
                                        std::span<const Vec3> v, std::int64_t k, double ramp_s) {
-  const std::size_t n = s0_.size();
+  const std::size_t n = s0_.size(), stride = RowStride(n);
   const double dg = interval_s_;
   const bool jump = !valid_ || k != k_ + 1;
   if (jump) {  // every point starts afresh at T_k at its current position
@@ -361,7 +343,8 @@ void KinematicsTimeGrid::EnterAdaptive(const FluidField& field, std::span<const 
     if (!jump && start_k_[i] + mult_[i] != k) continue;  // still inside its interval
     if (!jump) {  // the old end sample starts the new interval
       s0_[i] = s1_[i];
-      for (std::size_t r = 0; r < SampleArrays::kValues; ++r) a0_.values[r * n + i] = a1_.values[r * n + i];
+      for (std::size_t r = 0; r < SampleArrays::kValues; ++r)
+        a0_.values[r * stride + i] = a1_.values[r * stride + i];
       a0_.eta_known[i] = a1_.eta_known[i];
       a0_.zero[i] = a1_.zero[i];
     }
@@ -401,33 +384,51 @@ void KinematicsTimeGrid::EnterAdaptive(const FluidField& field, std::span<const 
       for (std::size_t q = b; q < b + c; ++q) {
         const std::size_t i = order_[q];
         s1_[i] = compact_s_[q];
-        StorePoint(compact_s_[q], i, n, &a1_);
+        StorePoint(compact_s_[q], i, stride, &a1_);
       }
     }
   }
   UpdateActive(n);
+  UpdateRuns();
   k_ = k;
   valid_ = true;
+}
+
+void KinematicsTimeGrid::UpdateRuns() {
+  // Maximal runs of consecutive active points with equal (a_i, m_i), hence bitwise equal T_a = a_i Δ
+  // and L = m_i Δ (the same products); the inactive points are not interpolated.
+  run_count_ = 0;
+  for (std::size_t i = active_begin_; i < active_end_; ++i) {
+    if (active_[i] == 0) continue;
+    if (run_count_ > 0) {
+      Run& last = runs_[run_count_ - 1];
+      if (last.end == i && start_k_[last.begin] == start_k_[i] && mult_[last.begin] == mult_[i]) {
+        last.end = static_cast<std::uint32_t>(i + 1);
+        continue;
+      }
+    }
+    runs_[run_count_++] = {static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(i + 1), start_s_[i],
+                           length_s_[i]};
+  }
 }
 
 void KinematicsTimeGrid::EvaluateFused(const FluidField& field, std::span<const Vec3> x,
                                        std::span<const Vec3> v, double t_s, double ramp_s,
                                        bool ramp_current, std::span<Vec3> u, std::span<Vec3> a) {
-  const std::size_t n = s0_.size();
+  const std::size_t n = s0_.size(), stride = RowStride(n);
   FPS_DEMAND(u.size() == n && a.size() == n, "points " << n << ": u=" << u.size() << " a=" << a.size());
   const double t_k = EnterInterval(field, x, v, t_s, ramp_s);
   const double dg = interval_s_;
   double* st = fused_state_.data();
-  if (max_multiple_ > 1) {  // per-point s = (t - T_a)/(m Δ) and weights
-    PointWeights(start_s_.data(), length_s_.data(), t_s, n, active_begin_, active_end_, weights_.data());
-    HermiteRowsPerPoint(a0_.values.data(), a1_.values.data(), n, active_begin_, active_end_,
-                        weights_.data(), st);
+  if (max_multiple_ > 1) {  // s = (t - T_a)/(m Δ) and the weights once per run
+    HermiteRuns(a0_.values.data(), a1_.values.data(), stride, runs_.data(), run_count_, t_s, st);
   } else {
     const double s = std::clamp((t_s - t_k) / dg, 0.0, 1.0);
     const HermiteWeights hw = Weights(s, dg);
-    HermiteRows(a0_.values.data(), a1_.values.data(), n, active_begin_, active_end_, hw, st);
+    HermiteRows(a0_.values.data(), a1_.values.data(), stride, active_begin_, active_end_, hw, st);
   }
-  const WaveStateArrays w{{st, st + n, st + 2 * n}, {st + 3 * n, st + 4 * n, st + 5 * n}, st + 6 * n,
+  const WaveStateArrays w{{st, st + stride, st + 2 * stride}, {st + 3 * stride, st + 4 * stride, st + 5 * stride},
+                          st + 6 * stride,
                           eta_known_.data(), active_.data()};
   const RampValue r = Ramp(t_s, ramp_s);
   field.CompleteKinematicsArrays(x, w, {r.r, ramp_current ? r.r : 1.0}, u, a, segment_);

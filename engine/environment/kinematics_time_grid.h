@@ -30,7 +30,8 @@
 // at a grid time T_k enter a new one there: at the first step with t > T_k they take their new m_i
 // from the converged state then, sample the end at the predicted X_i = x_i(T_k) + m_i Δ v_i(T_k),
 // gathered by m into compact lists (one SampleWaves call per m and grid time). Between samples
-// s_i = (t - T_a)/(m_i Δ) and the Hermite weights are per point. (A jump in time restarts every
+// s_i = (t - T_a)/(m_i Δ) and the Hermite weights are per point (EvaluateFused: per run of
+// consecutive points sharing T_a and m_i, see Run). (A jump in time restarts every
 // point at T_k at its current position.)
 //
 // The criterion. The bound above, for interval L = m Δ at a point whose evaluation depth is at most
@@ -102,9 +103,9 @@ class KinematicsTimeGrid {
   // The same u, a bits in two passes over structure-of-arrays: the Hermite interpolation as one
   // vectorised loop per quantity (compiled for baseline, AVX2 and AVX-512F, airy_kernels.h
   // ActiveVectorIsa: the same IEEE operations per point on each) over the points between the first
-  // and the last one not below the wave zone at both grid times, then
-  // FluidField::CompleteKinematicsArrays (which skips those below). states() is not written (it
-  // keeps the last Evaluate's). LineSolver's per-step path.
+  // and the last one not below the wave zone at both grid times (M > 1: over each Run, with the
+  // run's weights), then FluidField::CompleteKinematicsArrays (which skips those below). states()
+  // is not written (it keeps the last Evaluate's). LineSolver's per-step path.
   void EvaluateFused(const FluidField& field, std::span<const Vec3> x, std::span<const Vec3> v,
                      double t_s, double ramp_s, bool ramp_current, std::span<Vec3> u, std::span<Vec3> a);
 
@@ -142,9 +143,21 @@ class KinematicsTimeGrid {
   // Points whose two current samples are not both below the wave zone, for tests and diagnostics.
   std::size_t active_points() const;
 
+  // M > 1: a run of consecutive active points [begin, end) whose current intervals are the same
+  // [T_a, T_a + L] (equal a_i and m_i), so whose s = (t - T_a)/L and Hermite weights are the same:
+  // EvaluateFused computes them once per run. The runs are rebuilt at every grid time (when points
+  // enter new intervals) and cover exactly the active points, in ascending order; an inactive point
+  // or a change of T_a or L ends a run.
+  struct Run {
+    std::uint32_t begin = 0, end = 0;
+    double start_s = 0.0, length_s = 0.0;  // T_a, L = m Δ [s]
+  };
+  std::span<const Run> runs() const { return {runs_.data(), run_count_}; }
+
  private:
-  // The samples as structure-of-arrays: value k of point i at values[k n + i], k in the order of
-  // WaveSample (u, a, du_dt, da_dt by component, eta_m, deta_dt); zero[i] = 1 when the sample is
+  // The samples as structure-of-arrays: value k of point i at values[k S + i], k in the order of
+  // WaveSample (u, a, du_dt, da_dt by component, eta_m, deta_dt), the row stride S = n + 8 (the
+  // adaptive path's rows run whole vectors, up to 7 doubles past n); zero[i] = 1 when the sample is
   // WaveSample{} below the wave zone (eta_known false, every value +0.0).
   struct SampleArrays {
     static constexpr std::size_t kValues = 14;
@@ -153,23 +166,23 @@ class KinematicsTimeGrid {
   };
   void Sample(const FluidField& field, std::span<const Vec3> p, double t_s, double ramp_s,
               std::vector<WaveSample>* out);
-  // EvaluateFused's interpolation: the 7 rows (u, a, η) of out, n each, at points [begin, end) from
-  // the SampleArrays values s0 (at T_k) and s1 (at T_{k+1}); the ISA variant ActiveVectorIsa says.
-  static void HermiteRows(const double* s0, const double* s1, std::size_t n, std::size_t begin,
+  // EvaluateFused's interpolation: the 7 rows (u, a, η) of out, stride apart, at points [begin, end)
+  // from the SampleArrays values s0 (at T_k) and s1 (at T_{k+1}); the ISA variant ActiveVectorIsa says.
+  static void HermiteRows(const double* s0, const double* s1, std::size_t stride, std::size_t begin,
                           std::size_t end, const HermiteWeights& w, double* out);
   static void ToArrays(const std::vector<WaveSample>& in, SampleArrays* out);
   // Takes the samples the interval holding t needs (none when it has them) and returns its T_k.
   double EnterInterval(const FluidField& field, std::span<const Vec3> x, std::span<const Vec3> v,
                        double t_s, double ramp_s);
 
-  // The adaptive path's EnterInterval (M > 1), and its per-point weights and rows for EvaluateFused.
+  // The adaptive path's EnterInterval (M > 1), its runs, and its rows for EvaluateFused: the 7 rows
+  // of out at the points of runs[0, count) at time t, each run with its own weights (ActiveVectorIsa).
   void EnterAdaptive(const FluidField& field, std::span<const Vec3> x, std::span<const Vec3> v,
                      std::int64_t k, double ramp_s);
-  static void PointWeights(const double* start_s, const double* length_s, double t_s, std::size_t n,
-                           std::size_t begin, std::size_t end, double* w);
-  static void HermiteRowsPerPoint(const double* s0, const double* s1, std::size_t n, std::size_t begin,
-                                  std::size_t end, const double* w, double* out);
-  static void StorePoint(const WaveSample& w, std::size_t i, std::size_t n, SampleArrays* out);
+  void UpdateRuns();
+  static void HermiteRuns(const double* s0, const double* s1, std::size_t stride, const Run* runs,
+                          std::size_t count, double t_s, double* out);
+  static void StorePoint(const WaveSample& w, std::size_t i, std::size_t stride, SampleArrays* out);
   void UpdateActive(std::size_t n);
 
   double interval_s_;
@@ -181,7 +194,8 @@ class KinematicsTimeGrid {
   std::vector<std::int32_t> mult_;
   std::vector<std::uint8_t> class_;
   std::vector<double> start_s_, length_s_;
-  std::vector<double> weights_;            // EvaluateFused's h00, h10, h01, h11 rows, n each
+  std::vector<Run> runs_;                  // n entries; the first run_count_ are the current runs
+  std::size_t run_count_ = 0;
   std::vector<std::uint32_t> order_;       // the points to sample, grouped by class
   std::vector<Vec3> compact_x_;            // their predicted positions, in that order
   std::vector<WaveSample> compact_s_;      // their samples
@@ -197,7 +211,7 @@ class KinematicsTimeGrid {
   std::vector<std::uint8_t> active_;     // !(a0_.zero[i] && a1_.zero[i])
   std::vector<std::uint8_t> eta_known_;  // a0_.eta_known[i] && a1_.eta_known[i]
   std::size_t active_begin_ = 0, active_end_ = 0;  // the first active point, one past the last
-  std::vector<double> fused_state_;      // EvaluateFused's u (3 rows), a (3 rows), eta_m, n each
+  std::vector<double> fused_state_;      // EvaluateFused's u (3 rows), a (3 rows), eta_m, stride S apart
   std::vector<std::uint32_t> segment_;   // CompleteKinematicsArrays' per-point scratch
 };
 

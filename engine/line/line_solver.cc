@@ -206,10 +206,10 @@ void LineSolver::PrepareStep(double t_new, const double* d_last, const double* v
   // Fluid kinematics are frozen over the step, evaluated at the last converged positions at t_{n+1}:
   // summed now, or interpolated from the time grid's samples (KinematicsTimeGrid::EvaluateFused,
   // the bits of Evaluate, vectorised; the velocities v_ predict where the next grid sample is taken).
-  for (int i = 0; i < num_unknown_nodes(); ++i) {
-    x_[i + 1] = Eigen::Map<const Vec3>(d_last + 3 * i);
-    v_[i + 1] = Eigen::Map<const Vec3>(v_last + 3 * i);
-  }
+  // (Nodes 1..nu are contiguous doubles in x_, v_ as in d_last, v_last: one copy each, as Evaluate.)
+  const int nu = num_unknown_nodes();
+  std::memcpy(x_[1].data(), d_last, sizeof(double) * 3 * nu);
+  std::memcpy(v_[1].data(), v_last, sizeof(double) * 3 * nu);
   if (!top_free_) x_.back() = top_x_;
   if (grid_) {
     grid_->EvaluateFused(*fluid_, x_, v_, t_new, schedule_.ramp_s, schedule_.ramp_current, uf_, af_);
