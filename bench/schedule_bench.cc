@@ -26,6 +26,7 @@
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <functional>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -405,18 +406,33 @@ void BM_SchedulePredict(benchmark::State& state) {
       tasks::Strategy strategy;
       int split;
       bool hull_overlapped = false;  // what-if (case study): the hull's strips inside the line phase
+      bool pipelined = false;        // what-if (case study): the hull's chain concurrent with the lines
+      bool pipelined_lpt = false;    // ... with the line tasks spawned heaviest first
     };
     std::vector<Variant> variants = {{"per_index", tasks::Strategy::kPerIndex, 1},
                                      {"static_blocks", tasks::Strategy::kStaticBlocks, 1},
                                      {"round_robin", tasks::Strategy::kRoundRobin, 1},
                                      {"lpt", tasks::Strategy::kLpt, 1},
                                      {"per_index_split2", tasks::Strategy::kPerIndex, 2}};
-    if (hull_phases) variants.push_back({"per_index_whatif_hull_overlapped", tasks::Strategy::kPerIndex, 1, true});
+    if (hull_phases) {
+      variants.push_back({"per_index_whatif_hull_overlapped", tasks::Strategy::kPerIndex, 1, true});
+      variants.push_back({"per_index_whatif_pipelined", tasks::Strategy::kPerIndex, 1, false, true});
+      variants.push_back({"lpt_order_whatif_pipelined", tasks::Strategy::kPerIndex, 1, false, true, true});
+    }
     for (const Variant& v : variants) {
       // optimistic split: a free interface solve
       const tasks::StepProfile p = v.hull_overlapped ? HullOverlappedWhatIf(typical, n)
                                    : v.split > 1   ? tasks::SplitTasks(typical, v.split, 0.0)
                                                    : typical;
+      // The pipelined what-if (SimulateOverlappedStep): the recorded hull phases, their serial parts
+      // and the RK4's last serial work as one chain running with the line phase's tasks.
+      tasks::OverlappedStep overlapped = v.pipelined ? tasks::OverlapChain(typical, n) : tasks::OverlappedStep{};
+      // LPT order (the list-scheduling form of LPT): the line tasks spawned in decreasing order of
+      // their cost in this typical step (what the runtime's LPT would take from the last K steps).
+      if (v.pipelined_lpt) std::sort(overlapped.tasks_s.begin(), overlapped.tasks_s.end(), std::greater<double>());
+      auto simulate = [&](const tasks::SimConfig& cfg) {
+        return v.pipelined ? tasks::SimulateOverlappedStep(overlapped, cfg) : tasks::SimulateStep(p, cfg);
+      };
       double sp8 = 0, sp32 = 0, sp128 = 0, sim2 = 0, serial_fraction = 0, max_speedup = 0;
       double sp32_nowake = 0, sp128_nowake = 0;
       int half = 0;
@@ -427,7 +443,7 @@ void BM_SchedulePredict(benchmark::State& state) {
         c.cores = P;
         c.overheads = o;
         if (P == 1) c.overheads.per_phase_s = base1;  // no second thread to wake
-        const tasks::SimResult r = tasks::SimulateStep(p, c);
+        const tasks::SimResult r = simulate(c);
         const char* limiter = Limiter(r);
         std::fprintf(f, "%s,%d,%s,%d,%.3f,%.3f,%.4f,%.4f,%.4f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%s,%s\n", CouplingLabel(kind),
                      n, v.name, P, 1e6 * r.makespan_s, 1e6 * r.serial_runner_s, r.speedup, r.efficiency, r.imbalance,
@@ -445,7 +461,7 @@ void BM_SchedulePredict(benchmark::State& state) {
           // Sensitivity to the assumed wake-up latency: the same step with none.
           tasks::SimConfig c0 = c;
           c0.overheads.per_phase_s = base1;
-          (P == 32 ? sp32_nowake : sp128_nowake) = tasks::SimulateStep(p, c0).speedup;
+          (P == 32 ? sp32_nowake : sp128_nowake) = simulate(c0).speedup;
         }
         if (half == 0 && r.efficiency < 0.5) {
           half = P;

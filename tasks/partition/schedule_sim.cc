@@ -1,12 +1,17 @@
 #include "tasks/partition/schedule_sim.h"
 
 #include <algorithm>
+#include <limits>
 #include <map>
 #include <utility>
 
 #include "engine/core/error.h"
 
 namespace fps::tasks {
+
+namespace {
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
+}  // namespace
 
 double StepProfile::SerialPartSeconds() const {
   double s = serial_after_s;
@@ -145,6 +150,134 @@ SimResult SimulateSteps(std::span<const StepProfile> steps, const SimConfig& c) 
 
 SimResult SimulateStep(const StepProfile& profile, const SimConfig& config) {
   return SimulateSteps(std::span<const StepProfile>(&profile, 1), config);
+}
+
+double OverlappedStep::SerialRunnerSeconds() const {
+  double s = chain_tail_s + serial_after_s;
+  for (const StepProfile::Phase& st : chain) {
+    s += st.serial_before_s;
+    for (double c : st.cost_s) s += c;
+  }
+  for (double c : tasks_s) s += c;
+  return s;
+}
+
+SimResult SimulateOverlappedStep(const OverlappedStep& step, const SimConfig& c) {
+  FPS_DEMAND(c.cores >= 1, "cores " << c.cores);
+  const SimOverheads& o = c.overheads;
+  const int P = c.cores;
+  const int n = static_cast<int>(step.tasks_s.size());
+  const int stages = static_cast<int>(step.chain.size());
+  const double task_cost = o.per_task_s + o.per_index_s;  // every item is a task of one index
+  std::vector<double> free_at(static_cast<std::size_t>(P), 0.0), busy(static_cast<std::size_t>(P), 0.0);
+  // Core 0 spawns the chain's first serial part, then the n tasks.
+  free_at[0] = busy[0] = (n + 1) * o.per_spawn_s;
+  auto task_release = [&](int j) { return (j + 2) * o.per_spawn_s; };
+  // The chain's state: stage s (s == stages: the tail), its serial part pending (serial_ready) or
+  // its chunks being released (chunk_next of the stage's, chunk j available at chunk_release(j)).
+  int s = 0, next_task = 0, chunk_next = 0;
+  bool serial_pending = true, chain_done = false;
+  double serial_ready = o.per_spawn_s, chunks_from = 0.0, chunks_end = 0.0, makespan = free_at[0];
+  auto chain_serial = [&](int st) { return st < stages ? step.chain[st].serial_before_s : step.chain_tail_s; };
+  auto stage_chunks = [&](int st) { return st < stages ? static_cast<int>(step.chain[st].cost_s.size()) : 0; };
+  auto chain_ready = [&]() {  // when the chain's next item can start (+inf: none left)
+    if (chain_done) return kInfinity;
+    if (serial_pending) return serial_ready;
+    return chunks_from + (chunk_next + 1) * o.per_spawn_s;
+  };
+  while (!chain_done || next_task < n) {
+    int core = 0;
+    for (int k = 1; k < P; ++k)
+      if (free_at[k] < free_at[core]) core = k;
+    const double t = free_at[core];
+    const double rc = chain_ready(), rl = next_task < n ? task_release(next_task) : kInfinity;
+    if (rc <= t) {
+      if (serial_pending) {
+        const int m = stage_chunks(s);
+        const double end = t + task_cost + chain_serial(s);
+        free_at[core] = end + m * o.per_spawn_s;  // the core spawns the stage's chunks
+        busy[core] += free_at[core] - t;
+        if (s == stages) {
+          chain_done = true;
+        } else if (m == 0) {
+          serial_ready = end;
+          ++s;
+        } else {
+          serial_pending = false;
+          chunks_from = end;
+          chunks_end = end;
+          chunk_next = 0;
+        }
+      } else {
+        const double start = std::max(t, rc);
+        free_at[core] = start + task_cost + step.chain[s].cost_s[chunk_next];
+        busy[core] += free_at[core] - start;
+        chunks_end = std::max(chunks_end, free_at[core]);
+        if (++chunk_next == stage_chunks(s)) {
+          serial_pending = true;
+          serial_ready = chunks_end;
+          ++s;
+        }
+      }
+    } else if (rl <= t) {
+      free_at[core] = t + task_cost + step.tasks_s[next_task++];
+      busy[core] += free_at[core] - t;
+    } else {
+      free_at[core] = std::min(rc, rl);  // idle until the next item is ready
+      continue;
+    }
+    makespan = std::max(makespan, free_at[core]);
+  }
+  SimResult r;
+  r.serial_runner_s = step.SerialRunnerSeconds();
+  r.serial_part_s = step.serial_after_s;
+  r.makespan_s = o.per_phase_s + makespan + step.serial_after_s;
+  double total_busy = 0.0;
+  for (double b : busy) total_busy += b;
+  r.sum_max_busy_s = *std::max_element(busy.begin(), busy.end());
+  r.sum_mean_busy_s = total_busy / P;
+  r.imbalance = r.sum_mean_busy_s > 0.0 ? r.sum_max_busy_s / r.sum_mean_busy_s : 1.0;
+  r.work_bound_s = o.per_phase_s + r.sum_mean_busy_s + step.serial_after_s;
+  double chain_cp = o.per_spawn_s + task_cost + step.chain_tail_s, heaviest = 0.0;
+  for (const StepProfile::Phase& st : step.chain) {
+    chain_cp += task_cost + st.serial_before_s;
+    if (!st.cost_s.empty())
+      chain_cp += o.per_spawn_s + task_cost + *std::max_element(st.cost_s.begin(), st.cost_s.end());
+  }
+  // (the heaviest task as if spawned first: one spawn)
+  heaviest = n > 0 ? o.per_spawn_s + task_cost + *std::max_element(step.tasks_s.begin(), step.tasks_s.end()) : 0.0;
+  r.critical_path_s = o.per_phase_s + std::max(chain_cp, heaviest) + step.serial_after_s;
+  r.loss_serial_s = r.serial_part_s * (1.0 - 1.0 / P);
+  int spawns = n + 1, items = n + 1;
+  for (const StepProfile::Phase& st : step.chain) {
+    spawns += static_cast<int>(st.cost_s.size());
+    items += 1 + static_cast<int>(st.cost_s.size());
+  }
+  r.loss_overhead_s = o.per_phase_s + (spawns * o.per_spawn_s + items * task_cost) / P;
+  r.loss_idle_s = r.makespan_s - r.serial_runner_s / P - r.loss_serial_s - r.loss_overhead_s;
+  r.speedup = r.makespan_s > 0.0 ? r.serial_runner_s / r.makespan_s : 0.0;
+  r.efficiency = r.speedup / P;
+  return r;
+}
+
+OverlappedStep OverlapChain(const StepProfile& profile, int tasks) {
+  OverlappedStep out;
+  out.serial_after_s = profile.serial_after_s;
+  bool found = false;
+  for (const StepProfile::Phase& ph : profile.phases) {
+    if (static_cast<int>(ph.cost_s.size()) != tasks) {
+      FPS_DEMAND(!found, "a phase of " << ph.cost_s.size() << " after the phase of " << tasks
+                                       << " tasks: not a chain before one phase");
+      out.chain.push_back(ph);
+      continue;
+    }
+    FPS_DEMAND(!found, "two phases of " << tasks << " tasks");
+    found = true;
+    out.chain_tail_s = ph.serial_before_s;
+    out.tasks_s = ph.cost_s;
+  }
+  FPS_DEMAND(found, "no phase of " << tasks << " tasks");
+  return out;
 }
 
 StepProfile SplitTasks(const StepProfile& profile, int parts, double interface_s) {

@@ -95,6 +95,38 @@ SimResult SimulateSteps(std::span<const StepProfile> steps, const SimConfig& con
 double SimulatePhase(std::span<const double> cost_s, const Assignment& a, bool pinned, int cores,
                      const SimOverheads& o, std::vector<double>* busy_s);
 
+// What-if for the 16-core target (issue 7; bench/README.md, "Schedules"): a step whose chain of
+// hull phases runs CONCURRENTLY with one phase of independent tasks. That is the schedule of a
+// pipelined weak coupling, in which the lines of step n advance while the hull integrates step n+1
+// with line loads extrapolated from the steps before (a coupling scheme fpsflow does not have: it
+// would need its own verification). The chain is a sequence of stages, each a serial part and
+// then its chunks (any core), the next stage's serial part waiting for every chunk of the one
+// before; then the chain's tail (serial). The independent tasks are spawned by core 0 after the
+// chain's start, one per_spawn each. Greedy list scheduling as kPerIndex (ideal work stealing),
+// the chain first: a free core takes a ready chain item (serial part or chunk) before a line task,
+// and otherwise idles until the next item is ready. Each task (chain serial part, chunk, line) pays
+// per_task + per_index; the core that ends a serial part spawns its stage's chunks (per_spawn
+// each, chunk j available at the part's end + (j+1)·per_spawn). One per_phase for the whole step,
+// then serial_after_s. T₁ (serial_runner_s) is every cost with no overhead; serial_part_s is
+// serial_after_s alone (the chain's serial parts overlap the tasks); the losses split the same way
+// as SimulateSteps' (idle = the rest). critical_path_s: per_phase + the longer of the chain's
+// length (one spawn, its parts and for each stage its heaviest chunk, with their overheads) and one
+// spawn plus the heaviest task; + serial_after_s.
+struct OverlappedStep {
+  std::vector<StepProfile::Phase> chain;  // per stage: serial_before_s, then cost_s (its chunks)
+  double chain_tail_s = 0.0;               // serial, after the last stage's chunks
+  std::vector<double> tasks_s;             // the independent tasks (the lines), in spawn order
+  double serial_after_s = 0.0;             // after both (the reduction of the lines' loads)
+  double SerialRunnerSeconds() const;
+};
+SimResult SimulateOverlappedStep(const OverlappedStep& step, const SimConfig& config);
+
+// The overlapped step from a recorded one: every phase whose size is not `tasks` becomes a chain
+// stage (with its serial_before_s), the first phase of size `tasks` gives the independent tasks and
+// its serial_before_s becomes the chain's tail (the hull's last serial work before the lines), and
+// a later phase of that size (there is none in a WkC step) is demanded absent.
+OverlappedStep OverlapChain(const StepProfile& profile, int tasks);
+
 // Every task of cost c becomes `parts` tasks of c/parts (index i -> i*parts .. i*parts+parts-1), with
 // interface_s added to the serial part after each phase (the subdomains' interface solve): what
 // splitting each line into subdomains would buy (DESIGN.md §2's condensation applied inside a line).
