@@ -13,6 +13,7 @@
 #include <benchmark/benchmark.h>
 
 #include <ctime>
+#include <cmath>
 #include <cstdlib>
 #include <exception>
 #include <memory>
@@ -98,5 +99,75 @@ void BM_StcCostBreakdown(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_StcCostBreakdown)->Arg(0)->Arg(1)->ArgName("stc_only")->Iterations(1)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+namespace {
+
+// BM_CouplingRatio/coupling — the measured ratio of issue 7's targets (StC-condensed ≤ 1.0× WkC,
+// StC-global ≤ 2×) in one process, side by side, on the waves at full height: the case study with
+// its ramp shortened to 5 s (as the 30 s copies of docs/performance.md), WkC and StC (coupling 1:
+// condensed, 2: global) each from the catenary, both warmed up over the first warm_s seconds (5: the
+// ramp only; 100: past the start's transients as well), then kSteps steps alternated in blocks of kBlock, each block timed by the thread's CPU clock. The
+// machine's speed drifts by several per cent within minutes (docs/performance.md), so a ratio of two
+// separate runs carries that drift; blocks of 0.5 s alternated put both couplings under the same.
+// Counters: cpu per step of each, ratio = StC / WkC, Newton iterations per step (StC: of the
+// system; WkC: per line-step).
+void BM_CouplingRatio(benchmark::State& state) {
+  constexpr int kSteps = 2500, kBlock = 50;
+  const auto kind = state.range(0) == 2 ? engine::CouplingKind::kStcGlobal : engine::CouplingKind::kStcCondensed;
+  std::unique_ptr<engine::FloatingSystem> wkc, stc;
+  engine::SerialRunner serial_w, serial_s;
+  try {
+    engine::Scenario sw = CaseStudy63(engine::CouplingKind::kWkc), ss = CaseStudy63(kind);
+    sw.analysis.ramp_s = ss.analysis.ramp_s = 5.0;
+    wkc = std::make_unique<engine::FloatingSystem>(sw, &serial_w);
+    stc = std::make_unique<engine::FloatingSystem>(ss, &serial_s);
+  } catch (const std::exception& e) {
+    state.SkipWithError((std::string("cannot load the case study (run from the source tree): ") + e.what()).c_str());
+    for (auto _ : state) {
+    }
+    return;
+  }
+  const double dt = stc->scenario().analysis.dt_s;
+  const int warm = static_cast<int>(std::lround(state.range(1) / dt));
+  wkc->StartDynamics();
+  stc->StartDynamics();
+  for (int k = 0; k < warm; ++k) {
+    wkc->Step(dt);
+    stc->Step(dt);
+  }
+  for (auto _ : state) {
+    double cpu_w = 0.0, cpu_s = 0.0;
+    long it_w = 0, it_s = 0;
+    for (int b = 0; b < kSteps / kBlock; ++b) {
+      // Alternate which coupling goes first, so neither always follows the other's cache state.
+      for (int turn = 0; turn < 2; ++turn) {
+        const bool w_now = (turn == 0) == (b % 2 == 0);
+        const double c0 = ThreadCpuSeconds();
+        for (int k = 0; k < kBlock; ++k) {
+          const engine::CoupledStepReport r = w_now ? wkc->Step(dt) : stc->Step(dt);
+          if (!r.ok) state.SkipWithError(w_now ? "WkC step failed" : "StC step failed");
+          (w_now ? it_w : it_s) += r.newton_iterations;
+        }
+        (w_now ? cpu_w : cpu_s) += ThreadCpuSeconds() - c0;
+      }
+    }
+    const double n = kSteps;
+    state.counters["wkc_cpu_us"] = 1e6 * cpu_w / n;
+    state.counters["stc_cpu_us"] = 1e6 * cpu_s / n;
+    state.counters["ratio"] = cpu_s / cpu_w;
+    state.counters["stc_iterations"] = it_s / n;
+    state.counters["wkc_iterations_per_line"] = it_w / n / wkc->num_lines();
+  }
+}
+BENCHMARK(BM_CouplingRatio)
+    ->Args({1, 5})
+    ->Args({2, 5})
+    ->Args({1, 100})
+    ->Args({2, 100})
+    ->ArgNames({"coupling", "warm_s"})
+    ->Iterations(1)
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
