@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "engine/core/error.h"
+#include "engine/environment/airy_kernels.h"
 
 namespace fps::engine {
 
@@ -17,14 +18,22 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // Step's vector loops over the DOFs. The arrays are distinct buffers (__restrict: without it the
 // compiler does not vectorise loops over this many arrays); per entry, the operations and their
-// order are those of the Eigen expressions they replaced (same bits).
+// order are those of the Eigen expressions they replaced (same bits). Each loop is an always-inline
+// body compiled three times, for baseline x86-64 (SSE2: 2 doubles a vector), AVX2 (4) and AVX-512F
+// (8), and Step calls the variant of the instruction set the Airy and truss kernels use
+// (ActiveVectorIsa). Every entry is computed on its own (no sums across entries), each lane
+// operation is one IEEE operation, and the build has -ffp-contract=off, so the vector width changes
+// the instruction count, not the bits (docs/performance.md §26: the 30 s case study's
+// timeseries.csv is byte-identical; tests/newmark_isa_test.cc compares the variants).
+#define FPS_NEWMARK_BODY [[gnu::always_inline]] inline
 
 // Constant acceleration: d = d_n + dt v_n + (dt^2/2) a_n, v = v_n + dt a_n, a = a_n,
 // abar = (1 - alpha_m) a + alpha_m a_n.
-void PredictConstantAcceleration(int n, double dt, double half_dt2, double cam, double am,
-                                 const double* __restrict dn, const double* __restrict vn,
-                                 const double* __restrict an, double* __restrict d,
-                                 double* __restrict v, double* __restrict a, double* __restrict abar) {
+FPS_NEWMARK_BODY void PredictConstantAccelerationBody(int n, double dt, double half_dt2, double cam, double am,
+                                                      const double* __restrict dn, const double* __restrict vn,
+                                                      const double* __restrict an, double* __restrict d,
+                                                      double* __restrict v, double* __restrict a,
+                                                      double* __restrict abar) {
   for (int i = 0; i < n; ++i) {
     d[i] = dn[i] + dt * vn[i] + half_dt2 * an[i];
     v[i] = vn[i] + dt * an[i];
@@ -36,32 +45,43 @@ void PredictConstantAcceleration(int n, double dt, double half_dt2, double cam, 
 // Extrapolated a* (2 a_n - a_{n-1}, or 3 (a_n - a_{n-1}) + a_{n-2} when a2 != nullptr), and the
 // Newmark update with it: d = d_n + dt v_n + ((1/2 - beta) dt^2 a_n + beta dt^2 a*),
 // v = v_n + ((1 - gamma) dt a_n + gamma dt a*), abar = (1 - alpha_m) a* + alpha_m a_n.
-void PredictExtrapolated(int n, double dt, double dd_n, double dd_p, double dv_n, double dv_p,
-                         double cam, double am, const double* __restrict dn,
-                         const double* __restrict vn, const double* __restrict an,
-                         const double* __restrict a1, const double* __restrict a2,
-                         double* __restrict d, double* __restrict v, double* __restrict a,
-                         double* __restrict abar) {
-  for (int i = 0; i < n; ++i) {
-    const double ap = a2 != nullptr ? 3.0 * (an[i] - a1[i]) + a2[i] : 2.0 * an[i] - a1[i];
-    d[i] = dn[i] + dt * vn[i] + (dd_n * an[i] + dd_p * ap);
-    v[i] = vn[i] + (dv_n * an[i] + dv_p * ap);
-    a[i] = ap;
-    abar[i] = cam * ap + am * an[i];
+// (Two loops, not one with the choice inside: each vectorises without relying on unswitching.)
+FPS_NEWMARK_BODY void PredictExtrapolatedBody(int n, double dt, double dd_n, double dd_p, double dv_n,
+                                              double dv_p, double cam, double am, const double* __restrict dn,
+                                              const double* __restrict vn, const double* __restrict an,
+                                              const double* __restrict a1, const double* __restrict a2,
+                                              double* __restrict d, double* __restrict v, double* __restrict a,
+                                              double* __restrict abar) {
+  if (a2 != nullptr) {
+    for (int i = 0; i < n; ++i) {
+      const double ap = 3.0 * (an[i] - a1[i]) + a2[i];
+      d[i] = dn[i] + dt * vn[i] + (dd_n * an[i] + dd_p * ap);
+      v[i] = vn[i] + (dv_n * an[i] + dv_p * ap);
+      a[i] = ap;
+      abar[i] = cam * ap + am * an[i];
+    }
+  } else {
+    for (int i = 0; i < n; ++i) {
+      const double ap = 2.0 * an[i] - a1[i];
+      d[i] = dn[i] + dt * vn[i] + (dd_n * an[i] + dd_p * ap);
+      v[i] = vn[i] + (dv_n * an[i] + dv_p * ap);
+      a[i] = ap;
+      abar[i] = cam * ap + am * an[i];
+    }
   }
 }
 
 // rhs = -r = -(M abar + (1 - alpha_f) G + alpha_f G_n).
-void NegatedResidual(int n, double caf, double af, const double* __restrict inertia,
-                     const double* __restrict force, const double* __restrict gn,
-                     double* __restrict rhs) {
+FPS_NEWMARK_BODY void NegatedResidualBody(int n, double caf, double af, const double* __restrict inertia,
+                                          const double* __restrict force, const double* __restrict gn,
+                                          double* __restrict rhs) {
   for (int i = 0; i < n; ++i) rhs[i] = -(inertia[i] + caf * force[i] + af * gn[i]);
 }
 
 // The Newton correction: d += x, a += ca x, v += cv x; abar = (1 - alpha_m) a + alpha_m a_n.
-void Correct(int n, double ca, double cv, double cam, double am, const double* __restrict x,
-             const double* __restrict an, double* __restrict d, double* __restrict v,
-             double* __restrict a, double* __restrict abar) {
+FPS_NEWMARK_BODY void CorrectBody(int n, double ca, double cv, double cam, double am, const double* __restrict x,
+                                  const double* __restrict an, double* __restrict d, double* __restrict v,
+                                  double* __restrict a, double* __restrict abar) {
   for (int i = 0; i < n; ++i) {
     d[i] += x[i];
     a[i] += ca * x[i];
@@ -71,15 +91,81 @@ void Correct(int n, double ca, double cv, double cam, double am, const double* _
 }
 
 // A line-search step back along the increment s: d -= cd s, a -= ca s, v -= cv s; abar as above.
-void BackTrack(int n, double cd, double ca, double cv, double cam, double am,
-               const double* __restrict s, const double* __restrict an, double* __restrict d,
-               double* __restrict v, double* __restrict a, double* __restrict abar) {
+FPS_NEWMARK_BODY void BackTrackBody(int n, double cd, double ca, double cv, double cam, double am,
+                                    const double* __restrict s, const double* __restrict an, double* __restrict d,
+                                    double* __restrict v, double* __restrict a, double* __restrict abar) {
   for (int i = 0; i < n; ++i) {
     d[i] -= cd * s[i];
     a[i] -= ca * s[i];
     v[i] -= cv * s[i];
     abar[i] = cam * a[i] + am * an[i];
   }
+}
+
+// One instruction set's compilation of the five loops.
+struct StepLoops {
+  void (*predict_constant)(int, double, double, double, double, const double*, const double*, const double*,
+                           double*, double*, double*, double*);
+  void (*predict_extrapolated)(int, double, double, double, double, double, double, double, const double*,
+                               const double*, const double*, const double*, const double*, double*, double*,
+                               double*, double*);
+  void (*negated_residual)(int, double, double, const double*, const double*, const double*, double*);
+  void (*correct)(int, double, double, double, double, const double*, const double*, double*, double*, double*,
+                  double*);
+  void (*back_track)(int, double, double, double, double, double, const double*, const double*, double*,
+                     double*, double*, double*);
+};
+
+// The variants: the same bodies under a target attribute (NAME##Loops::... forwards each argument).
+#define FPS_NEWMARK_VARIANT(NAME, TARGET)                                                                     \
+  struct NAME##Loops {                                                                                        \
+    TARGET static void PredictConstant(int n, double dt, double h, double cam, double am, const double* dn,   \
+                                       const double* vn, const double* an, double* d, double* v, double* a,   \
+                                       double* abar) {                                                        \
+      PredictConstantAccelerationBody(n, dt, h, cam, am, dn, vn, an, d, v, a, abar);                          \
+    }                                                                                                         \
+    TARGET static void PredictExtrapolated(int n, double dt, double dd_n, double dd_p, double dv_n,           \
+                                           double dv_p, double cam, double am, const double* dn,              \
+                                           const double* vn, const double* an, const double* a1,              \
+                                           const double* a2, double* d, double* v, double* a, double* abar) { \
+      PredictExtrapolatedBody(n, dt, dd_n, dd_p, dv_n, dv_p, cam, am, dn, vn, an, a1, a2, d, v, a, abar);     \
+    }                                                                                                         \
+    TARGET static void NegatedResidual(int n, double caf, double af, const double* in, const double* f,      \
+                                       const double* gn, double* rhs) {                                       \
+      NegatedResidualBody(n, caf, af, in, f, gn, rhs);                                                        \
+    }                                                                                                         \
+    TARGET static void Correct(int n, double ca, double cv, double cam, double am, const double* x,          \
+                               const double* an, double* d, double* v, double* a, double* abar) {             \
+      CorrectBody(n, ca, cv, cam, am, x, an, d, v, a, abar);                                                  \
+    }                                                                                                         \
+    TARGET static void BackTrack(int n, double cd, double ca, double cv, double cam, double am,              \
+                                 const double* s, const double* an, double* d, double* v, double* a,          \
+                                 double* abar) {                                                              \
+      BackTrackBody(n, cd, ca, cv, cam, am, s, an, d, v, a, abar);                                            \
+    }                                                                                                         \
+    static constexpr StepLoops kLoops = {&PredictConstant, &PredictExtrapolated, &NegatedResidual, &Correct,  \
+                                         &BackTrack};                                                         \
+  };
+
+FPS_NEWMARK_VARIANT(Baseline, )
+#if defined(__x86_64__) && defined(__GNUC__)
+#define FPS_NEWMARK_X86_VARIANTS 1
+FPS_NEWMARK_VARIANT(Avx2, [[gnu::target("avx2")]])
+FPS_NEWMARK_VARIANT(Avx512, [[gnu::target("avx512f")]])
+#endif
+#undef FPS_NEWMARK_VARIANT
+
+const StepLoops& LoopsFor(VectorIsa isa) {
+#ifdef FPS_NEWMARK_X86_VARIANTS
+  switch (isa) {
+    case VectorIsa::kAvx512: return Avx512Loops::kLoops;
+    case VectorIsa::kAvx2: return Avx2Loops::kLoops;
+    case VectorIsa::kBaseline: break;
+  }
+#else
+  (void)isa;
+#endif
+  return BaselineLoops::kLoops;
 }
 }  // namespace
 
@@ -183,6 +269,48 @@ void NormLanes(const double* __restrict r, const double* __restrict dx, int n4, 
   }
 }
 
+#ifdef FPS_NEWMARK_X86_VARIANTS
+// NormLanes with the four lanes in one AVX2 register (lane l = entry j0 + l, as sq0/sq1 above hold
+// lanes 0, 1 and 2, 3): per lane the same IEEE operations in the same order, so the same bits, in
+// half the instructions. Used for AVX2 and AVX-512F (a 512-bit register would be eight lanes, another
+// summation order).
+using Quad = double __attribute__((vector_size(4 * sizeof(double))));
+using QuadMask = long long __attribute__((vector_size(4 * sizeof(double))));
+template <bool kIncrement>
+[[gnu::target("avx2")]] void NormLanesAvx2(const double* __restrict r, const double* __restrict dx, int n4,
+                                           double* __restrict sq_out, double* __restrict mx_out,
+                                           double* __restrict mi_out, double* __restrict ds_out) {
+  Quad sq = {0.0, 0.0, 0.0, 0.0}, mx = sq, mi = sq, ds = sq;
+  for (int j0 = 0; j0 < n4; j0 += 4) {
+    Quad x;
+    std::memcpy(&x, r + j0, sizeof x);
+    const Quad a = (Quad)((QuadMask)x & kMagnitudeBits);
+    sq += x * x;
+    mx = a > mx ? a : mx;
+    if constexpr (kIncrement) {
+      Quad y;
+      std::memcpy(&y, dx + j0, sizeof y);
+      const Quad e = (Quad)((QuadMask)y & kMagnitudeBits);
+      mi = e > mi ? e : mi;
+      ds += e;
+    }
+  }
+  for (int l = 0; l < 4; ++l) sq_out[l] = sq[l], mx_out[l] = mx[l], mi_out[l] = mi[l], ds_out[l] = ds[l];
+}
+#endif
+
+// The lanes of ArraySquaredNorms, by the instruction set the other kernels use.
+template <bool kIncrement>
+void NormLanesFor(VectorIsa isa, const double* r, const double* dx, int n4, double* sq, double* mx, double* mi,
+                  double* ds) {
+#ifdef FPS_NEWMARK_X86_VARIANTS
+  if (isa != VectorIsa::kBaseline) return NormLanesAvx2<kIncrement>(r, dx, n4, sq, mx, mi, ds);
+#else
+  (void)isa;
+#endif
+  NormLanes<kIncrement>(r, dx, n4, sq, mx, mi, ds);
+}
+
 }  // namespace
 
 NewtonNorms ArrayNorms(const double* r, const double* dx, int n) { return ArraySquaredNorms(r, dx, n).norms; }
@@ -193,10 +321,11 @@ SquaredNorms ArraySquaredNorms(const double* r, const double* dx, int n) {
   if (n == 0) return result;  // all zero
   const int n4 = n - n % 4;
   double sq[4], mx[4], mi[4], ds[4];
+  const VectorIsa isa = ActiveVectorIsa();
   if (dx != nullptr)
-    NormLanes<true>(r, dx, n4, sq, mx, mi, ds);
+    NormLanesFor<true>(isa, r, dx, n4, sq, mx, mi, ds);
   else
-    NormLanes<false>(r, dx, n4, sq, mx, mi, ds);
+    NormLanesFor<false>(isa, r, dx, n4, sq, mx, mi, ds);
   // The sum of squares in the order of the header (Eigen's SSE2 order).
   double t0 = sq[0] + sq[2], t1 = sq[1] + sq[3];
   int k = n4;
@@ -330,6 +459,7 @@ StepResult NewmarkIntegrator::Step(double dt) {
   const double* const gn = gn_.data();
   const double* const inertia = inertia_.data();
   const double* const force = force_.data();
+  const StepLoops& loops = LoopsFor(ActiveVectorIsa());
 
   // Predictor (NewtonSettings::predictor), with abar = (1 - alpha_m) a + alpha_m a_n of iteration 0.
   if (dt != history_dt_) history_steps_ = 0;  // extrapolate only over steps of this size
@@ -338,9 +468,9 @@ StepResult NewmarkIntegrator::Step(double dt) {
                                                                                             : 0;
   predictor_order_ = std::min(wanted, history_steps_);
   if (predictor_order_ == 0) {
-    PredictConstantAcceleration(n, dt, 0.5 * dt * dt, cam, am, dn, vn, an, d, v, a, abar);
+    loops.predict_constant(n, dt, 0.5 * dt * dt, cam, am, dn, vn, an, d, v, a, abar);
   } else {
-    PredictExtrapolated(n, dt, (0.5 - beta) * dt * dt, beta * dt * dt, (1.0 - gamma) * dt, gamma * dt,
+    loops.predict_extrapolated(n, dt, (0.5 - beta) * dt * dt, beta * dt * dt, (1.0 - gamma) * dt, gamma * dt,
                         cam, am, dn, vn, an, a_prev_.data(),
                         predictor_order_ == 2 ? a_prev2_.data() : nullptr, d, v, a, abar);
   }
@@ -356,7 +486,7 @@ StepResult NewmarkIntegrator::Step(double dt) {
   // The residual, stored negated as the right-hand side of the correction J dx = -r:
   //   r = M abar + (1 - alpha_f) G(d, v) + alpha_f G_n.
   // Every norm of -r equals that of r (squares and magnitudes do not see the sign).
-  auto negated_residual = [&] { NegatedResidual(n, caf, af, inertia, force, gn, r_.data()); };
+  auto negated_residual = [&] { loops.negated_residual(n, caf, af, inertia, force, gn, r_.data()); };
 
   StepResult res;
   history_.clear();
@@ -404,7 +534,7 @@ StepResult NewmarkIntegrator::Step(double dt) {
       for (int bt = 0; bt < kMaxBacktracks && !(norms.residual_l2 < last_norm2); ++bt) {
         backtracked = true;
         lambda *= 0.5;  // from λ to λ/2: move back by (λ/2) × step
-        BackTrack(n, lambda, lambda * da_dd, lambda * dv_dd, cam, am, s, an, d, v, a, abar);
+        loops.back_track(n, lambda, lambda * da_dd, lambda * dv_dd, cam, am, s, an, d, v, a, abar);
         inc *= 0.5;
         if (!sys_->Evaluate(d, v, abar, inertia_.data(), force_.data(), nullptr)) {
           failed = true;
@@ -531,7 +661,7 @@ StepResult NewmarkIntegrator::Step(double dt) {
     // The correction d += dx, a += dx / (beta dt^2), v += gamma dx / (beta dt), and abar of the next
     // iteration. The increment is kept for the line search and its max-norm (step_ = dx: a swap,
     // r_ is rewritten by the next residual).
-    Correct(n, da_dd, dv_dd, cam, am, r_.data(), an, d, v, a, abar);
+    loops.correct(n, da_dd, dv_dd, cam, am, r_.data(), an, d, v, a, abar);
     r_.swap(step_);
   }
   res.max_iterations = res.iterations;

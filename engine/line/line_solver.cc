@@ -22,7 +22,7 @@ LineSolver::LineSolver(const LineModel& model, const FluidField* fluid, const To
   const int nn = model_.num_nodes();
   FPS_DEMAND(nn >= 3, "line '" << model_.name << "' needs at least 2 elements, has " << nn - 1);
   num_free_ = nn - 2;
-  for (auto* vec : {&x_, &v_, &abar_, &uf_, &af_, &g_, &in_}) vec->assign(nn, Vec3::Zero());
+  for (auto* vec : {&x_, &v_, &uf_, &af_, &g_, &in_}) vec->assign(nn, Vec3::Zero());
   tension_.assign(nn - 1, 0.0);
   for (double w : model_.node_weight_N) max_node_weight_ = std::max(max_node_weight_, std::abs(w));
   SetSeabedSmoothing(model_.seabed.smoothing_fraction);
@@ -163,6 +163,7 @@ void LineSolver::SetSeabedSmoothing(double fraction) {
 }
 
 void LineSolver::EnableTopCoupling(TangentMode mode) {
+  accepted_d_ = accepted_v_ = nullptr;
   top_coupled_ = true;
   tangent_mode_ = mode;
   J_.Resize(num_free_ + 1);
@@ -184,6 +185,7 @@ void LineSolver::SetPositions(const std::vector<Vec3>& x) {
   x_ = x;
   for (auto& v : v_) v.setZero();
   top_x_ = x_.back();
+  accepted_d_ = accepted_v_ = nullptr;
 }
 
 Eigen::VectorXd LineSolver::FreeDofs(const std::vector<Vec3>& nodal) const {
@@ -207,10 +209,17 @@ void LineSolver::PrepareStep(double t_new, const double* d_last, const double* v
   // Fluid kinematics are frozen over the step, evaluated at the last converged positions at t_{n+1}:
   // summed now, or interpolated from the time grid's samples (KinematicsTimeGrid::EvaluateFused,
   // the bits of Evaluate, vectorised; the velocities v_ predict where the next grid sample is taken).
-  // (Nodes 1..nu are contiguous doubles in x_, v_ as in d_last, v_last: one copy each, as Evaluate.)
+  // (Nodes 1..nu are contiguous doubles in x_, v_ as in d_last, v_last: one copy each.)
   const int nu = num_unknown_nodes();
-  std::memcpy(x_[1].data(), d_last, sizeof(double) * 3 * nu);
-  std::memcpy(v_[1].data(), v_last, sizeof(double) * 3 * nu);
+  // x_, v_ already hold d_last, v_last when these are the state AcceptStep copied from this solver's
+  // own integrator (accepted_d_, accepted_v_): the integrator's next step (and a retry after a cut)
+  // starts from that buffer, which it does not write until after this call, and Evaluate no longer
+  // writes x_, v_. Skipping the copies saves two cold streams of 3 nu doubles a line-step
+  // (docs/performance.md §26); SetCopyStateInPrepareStep(true) copies always (tests).
+  if (copy_state_always_ || d_last != accepted_d_ || v_last != accepted_v_ || accepted_d_ == nullptr) {
+    std::memcpy(x_[1].data(), d_last, sizeof(double) * 3 * nu);
+    std::memcpy(v_[1].data(), v_last, sizeof(double) * 3 * nu);
+  }
   if (!top_free_) x_.back() = top_x_;
   if (grid_) {
     grid_->EvaluateFused(*fluid_, x_, v_, t_new, schedule_.ramp_s, schedule_.ramp_current, uf_, af_);
@@ -225,16 +234,43 @@ bool LineSolver::Evaluate(const double* d, const double* v, const double* abar, 
                           double* force, const TangentWeights* w) {
   const int nn = model_.num_nodes();
   const int nu = num_unknown_nodes();
-  std::memcpy(x_[1].data(), d, sizeof(double) * 3 * nu);
-  std::memcpy(v_[1].data(), v, sizeof(double) * 3 * nu);
-  std::memcpy(abar_[1].data(), abar, sizeof(double) * 3 * nu);
-  x_[0] = model_.anchor;
-  v_[0].setZero();
-  abar_[0].setZero();
-  if (!top_free_) {
-    x_[nn - 1] = top_x_;
-    v_[nn - 1] = top_v_;
-    abar_[nn - 1] = top_a_;
+  // The nodes are read where they are and the results written where they go (docs/performance.md
+  // §26): node j's position is d[3 (j-1) ..] for the unknown nodes 1..nu, the anchor for node 0 and
+  // top_x_ for node nn-1 when the top is prescribed (likewise v / abar with zero and top_v_ / top_a_),
+  // and its g and M a go to force / inertia (unknown nodes) or g_, in_ (nodes 0 and nn-1). Before
+  // §26 Evaluate copied d, v, abar into x_, v_, abar_ and g_, in_ back out (2.09 evaluations per
+  // line-step, 5 arrays of 3 nu doubles each: 37 M of the 3 s case-study copy's 53 M memcpy
+  // instructions, and a further pass in Evaluate itself). Only plain copies moved, so the bits are
+  // the same (tests/line_evaluate_inplace_test.cc). x_ and v_
+  // (positions(), velocities(): the last evaluated state) are brought up to date in AcceptStep, or
+  // here with top coupling, where StrongCoupling's iterations may read them between evaluations.
+  const double* const anchor = model_.anchor.data();
+  static constexpr double kZero3[3] = {0.0, 0.0, 0.0};
+  const bool top_node_free = top_free_;
+  auto node_x = [&](int j) -> const double* {
+    return j == 0 ? anchor : (j <= nu ? d + 3 * (j - 1) : top_x_.data());
+  };
+  auto node_v = [&](int j) -> const double* {
+    return j == 0 ? kZero3 : (j <= nu ? v + 3 * (j - 1) : top_v_.data());
+  };
+  auto node_a = [&](int j) -> const double* {
+    return j == 0 ? kZero3 : (j <= nu ? abar + 3 * (j - 1) : top_a_.data());
+  };
+  auto node_g = [&](int j) -> double* { return j == 0 ? g_[0].data() : (j <= nu ? force + 3 * (j - 1) : g_[nn - 1].data()); };
+  auto node_in = [&](int j) -> double* {
+    return j == 0 ? in_[0].data() : (j <= nu ? inertia + 3 * (j - 1) : in_[nn - 1].data());
+  };
+  eval_d_ = d;
+  eval_v_ = v;
+  if (top_coupled_) {
+    std::memcpy(x_[1].data(), d, sizeof(double) * 3 * nu);
+    std::memcpy(v_[1].data(), v, sizeof(double) * 3 * nu);
+    x_[0] = model_.anchor;
+    v_[0].setZero();
+    if (!top_node_free) {
+      x_[nn - 1] = top_x_;
+      v_[nn - 1] = top_v_;
+    }
   }
   if (!fluid_packed_) PackFluid();
   const int nb = J_.size();
@@ -248,33 +284,64 @@ bool LineSolver::Evaluate(const double* d, const double* v, const double* abar, 
   // blocks (e, e), (e-1, e), (e, e-1) first, and adds to node e and block (e-1, e-1), which element
   // e - 1 wrote (node 0 is written by element 0).
   const int ne = nn - 1;
-  const double* X = x_[0].data();
-  const double* V = v_[0].data();
-  const double* A = abar_[0].data();
-  double* G = g_[0].data();
-  double* In = in_[0].data();
   TrussBlock& blk = block_;
+  // A full block reads and writes nodes e0 .. e0 + kTrussLanes; when they are all unknown nodes the
+  // pack and the scatter work on d, v, abar and force, inertia directly (node j at 3 (j - 1)).
+  // Otherwise (the first block, and a last full block ending at a prescribed top) through stage_:
+  // its nodes copied in, packed and scattered there (stage_ node 0 holding node e0's value so far,
+  // to which the scatter adds), and the results copied out.
+  constexpr int kStageNodes = kTrussLanes + 1;
+  double* const sx = stage_.data();
+  double* const sv = sx + 3 * kStageNodes;
+  double* const sa = sv + 3 * kStageNodes;
+  double* const sg = sa + 3 * kStageNodes;
+  double* const si = sg + 3 * kStageNodes;
   for (int e0 = 0, bk = 0; e0 < ne; e0 += kTrussLanes, ++bk) {
     const int lanes = std::min(kTrussLanes, ne - e0);
+    const bool direct = lanes == kTrussLanes && e0 >= 1 && e0 + kTrussLanes <= nu;
     // The nodes' kinematics: a full block by the vectorised gather; the unused lanes of a partial
     // block repeat its last element.
-    if (lanes == kTrussLanes) {
-      PackTrussBlockNodes(X, V, A, e0, &blk);
+    if (direct) {
+      const int o = 3 * (e0 - 1);
+      PackTrussBlockNodes(d + o, v + o, abar + o, 0, &blk);
+    } else if (lanes == kTrussLanes) {
+      for (int k = 0; k < kStageNodes; ++k) {
+        const double *px = node_x(e0 + k), *pv = node_v(e0 + k), *pa = node_a(e0 + k);
+        for (int c = 0; c < 3; ++c) sx[3 * k + c] = px[c], sv[3 * k + c] = pv[c], sa[3 * k + c] = pa[c];
+      }
+      PackTrussBlockNodes(sx, sv, sa, 0, &blk);
     } else {
-      for (int c = 0; c < 3; ++c)
-        for (int l = 0; l < kTrussLanes; ++l) {
-          const int i1 = 3 * (e0 + std::min(l, lanes - 1)) + c, i2 = i1 + 3;
-          blk.x1[c][l] = X[i1];
-          blk.x2[c][l] = X[i2];
-          blk.v1[c][l] = V[i1];
-          blk.v2[c][l] = V[i2];
-          blk.a1[c][l] = A[i1];
-          blk.a2[c][l] = A[i2];
+      for (int l = 0; l < kTrussLanes; ++l) {
+        const int e = e0 + std::min(l, lanes - 1);
+        const double *x1 = node_x(e), *x2 = node_x(e + 1), *v1 = node_v(e), *v2 = node_v(e + 1);
+        const double *a1 = node_a(e), *a2 = node_a(e + 1);
+        for (int c = 0; c < 3; ++c) {
+          blk.x1[c][l] = x1[c];
+          blk.x2[c][l] = x2[c];
+          blk.v1[c][l] = v1[c];
+          blk.v2[c][l] = v2[c];
+          blk.a1[c][l] = a1[c];
+          blk.a2[c][l] = a2[c];
         }
+      }
     }
     EvaluateTrussBlock(&step_inputs_[bk], &blk, w);
     if (lanes == kTrussLanes && w == nullptr) {  // the residual alone, a full block: vectorised
-      ScatterTrussBlockNodes(&blk, e0, e0 == 0, G, In);
+      if (direct) {
+        const int o = 3 * (e0 - 1);
+        ScatterTrussBlockNodes(&blk, 0, false, force + o, inertia + o);
+      } else {
+        const bool first = e0 == 0;
+        if (!first) {
+          const double *pg = node_g(e0), *pi = node_in(e0);
+          for (int c = 0; c < 3; ++c) sg[c] = pg[c], si[c] = pi[c];
+        }
+        ScatterTrussBlockNodes(&blk, 0, first, sg, si);
+        for (int k = 0; k < kStageNodes; ++k) {
+          double *pg = node_g(e0 + k), *pi = node_in(e0 + k);
+          for (int c = 0; c < 3; ++c) pg[c] = sg[3 * k + c], pi[c] = si[3 * k + c];
+        }
+      }
       for (int l = 0; l < kTrussLanes; ++l) {
         tension_[e0 + l] = blk.tension[l];
         max_tension = std::max(max_tension, std::abs(blk.tension[l]));
@@ -283,8 +350,10 @@ bool LineSolver::Evaluate(const double* d, const double* v, const double* abar, 
     }
     for (int l = 0; l < lanes; ++l) {
       const int e = e0 + l;
-      double* g1 = G + 3 * e;
-      double* n1 = In + 3 * e;
+      double* g1 = node_g(e);
+      double* n1 = node_in(e);
+      double* g2 = node_g(e + 1);
+      double* n2 = node_in(e + 1);
       if (e == 0) {
         for (int c = 0; c < 3; ++c) {
           g1[c] = 0.0 + blk.g1[c][l];
@@ -297,8 +366,8 @@ bool LineSolver::Evaluate(const double* d, const double* v, const double* abar, 
         }
       }
       for (int c = 0; c < 3; ++c) {
-        g1[3 + c] = 0.0 + blk.g2[c][l];
-        n1[3 + c] = 0.0 + blk.i2[c][l];
+        g2[c] = 0.0 + blk.g2[c][l];
+        n2[c] = 0.0 + blk.i2[c][l];
       }
       tension_[e] = blk.tension[l];
       max_tension = std::max(max_tension, std::abs(blk.tension[l]));
@@ -326,24 +395,39 @@ bool LineSolver::Evaluate(const double* d, const double* v, const double* abar, 
     }
   }
   if (model_.seabed.enabled) {
+    // Node by node as before (ascending j), over the three kinds of node with their own pointers:
+    // the anchor, the unknown nodes 1..nu (contiguous in d, v, force), and a prescribed top. (A node
+    // is in contact unless z >= z_b, as before: a NaN z reaches EvaluateSeabedNode.)
+    const double zb = model_.seabed.z_m;
     Mat3 kt;
-    for (int j = 0; j < nn; ++j) {
-      if (x_[j].z() >= model_.seabed.z_m) continue;
+    auto contact = [&](int j, const double* px, const double* pv, double* pg) {
       kt.setZero();
-      EvaluateSeabedNode(model_.seabed, model_.node_contact_m2[j], x_[j], v_[j], &g_[j], w,
-                         w != nullptr ? &kt : nullptr, seabed_band_m_[j]);
+      const Vec3 xj(px[0], px[1], px[2]), vj(pv[0], pv[1], pv[2]);
+      Vec3 gj(pg[0], pg[1], pg[2]);
+      EvaluateSeabedNode(model_.seabed, model_.node_contact_m2[j], xj, vj, &gj, w, w != nullptr ? &kt : nullptr,
+                         seabed_band_m_[j]);
+      pg[0] = gj(0), pg[1] = gj(1), pg[2] = gj(2);
       if (w != nullptr && j >= 1 && j - 1 < nb) J_.diag[j - 1] += kt;
-    }
+    };
+    if (!(anchor[2] >= zb)) contact(0, anchor, kZero3, g_[0].data());
+    for (int j = 1; j <= nu; ++j)
+      if (!(d[3 * j - 1] >= zb)) contact(j, d + 3 * (j - 1), v + 3 * (j - 1), force + 3 * (j - 1));
+    for (int j = nu + 1; j < nn; ++j)
+      if (!(top_x_.z() >= zb)) contact(j, top_x_.data(), top_v_.data(), g_[j].data());
   }
-  for (int i = 0; i < nu; ++i) {
-    Eigen::Map<Vec3>(inertia + 3 * i) = in_[i + 1];
-    Eigen::Map<Vec3>(force + 3 * i) = g_[i + 1];
+  if (top_node_free) {
+    // top_g(), top_inertia() read g_, in_ at the top node, an unknown node here (its values are in
+    // force, inertia): G before the connection force below, as before.
+    const double *pg = force + 3 * (nu - 1), *pi = inertia + 3 * (nu - 1);
+    g_[nn - 1] = Vec3(pg[0], pg[1], pg[2]);
+    in_[nn - 1] = Vec3(pi[0], pi[1], pi[2]);
   }
   if (top_free_) {
     // Connection element: a linear 3-DOF spring from the hull's fairlead point x_f (top_x_) to the
     // top node x_t. Internal force on the top node k_c (x_t - x_f) (G convention), so the hull feels
     // connection_force() = k_c (x_t - x_f); its tangent block on the top node is k_c I (force_x).
-    connection_force_ = top_spring_N_m_ * (x_[nn - 1] - top_x_);
+    const double* xt = d + 3 * (nu - 1);  // the top node, the last unknown
+    connection_force_ = top_spring_N_m_ * (Vec3(xt[0], xt[1], xt[2]) - top_x_);
     Eigen::Map<Vec3>(force + 3 * (nu - 1)) += connection_force_;
     if (w != nullptr) J_.diag[nb - 1].diagonal().array() += w->force_x * top_spring_N_m_;
   }
@@ -370,16 +454,37 @@ void LineSolver::SymmetrizeTangent() {
 
 void LineSolver::AcceptStep() {
   const int nn = model_.num_nodes();
+  // positions(), velocities(): the state of the last Evaluate, the accepted one (NewmarkSystem: its
+  // arrays are unchanged until AcceptStep). With top coupling Evaluate keeps them itself.
+  if (!top_coupled_ && eval_d_ != nullptr) {
+    const int nu = num_unknown_nodes();
+    std::memcpy(x_[1].data(), eval_d_, sizeof(double) * 3 * nu);
+    std::memcpy(v_[1].data(), eval_v_, sizeof(double) * 3 * nu);
+    x_[0] = model_.anchor;
+    v_[0].setZero();
+    if (!top_free_) {
+      x_[nn - 1] = top_x_;
+      v_[nn - 1] = top_v_;
+    }
+  }
+  // The accepted state is this solver's integrator's own (WkC, Initialize): PrepareStep may rely on it.
+  const bool own = !top_coupled_ && eval_d_ != nullptr && eval_d_ == integrator_.d().data() &&
+                   eval_v_ == integrator_.v().data();
+  accepted_d_ = own ? eval_d_ : nullptr;
+  accepted_v_ = own ? eval_v_ : nullptr;
+  eval_d_ = eval_v_ = nullptr;
   top_force_ = top_free_ ? connection_force_ : Vec3(-(in_[nn - 1] + g_[nn - 1]));
   anchor_force_ = -(in_[0] + g_[0]);
 }
 
 bool LineSolver::StartDynamics(const NewmarkParams& params, const NewtonSettings& newton, double t0) {
+  accepted_d_ = accepted_v_ = nullptr;  // Initialize rewrites the integrator's buffers
   return integrator_.Initialize(this, params, newton, FreeDofs(x_), FreeDofs(v_), t0);
 }
 
 LineStaticsResult LineSolver::SolveStatics(const StaticsSpec& spec, double t) {
   FPS_DEMAND(!top_coupled_, "line '" << model_.name << "': statics after EnableTopCoupling/EnableTopSpring");
+  accepted_d_ = accepted_v_ = nullptr;  // statics moves x_
   LineStaticsResult out;
   Vec3 tv, ta;
   top_->Evaluate(t, &top_x_, &tv, &ta);

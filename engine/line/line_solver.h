@@ -2,6 +2,7 @@
 // One line as a Newmark system: the free nodes 1..n-2 are the unknowns, the anchor (node 0) is fixed
 // and the top (node n-1) follows a prescribed motion, exactly as weak coupling drives it from the hull.
 // Owns all its work arrays (allocated at construction: the time loop allocates nothing).
+#include <array>
 #include <optional>
 #include <vector>
 
@@ -93,6 +94,10 @@ class LineSolver final : public NewmarkSystem {
   // (for tests and A/B measurements; outside the time loop).
   bool UsesTwistedLu() const { return twisted_enabled_ && tangent_mode_ == TangentMode::kLu && !top_coupled_; }
   void SetTwistedLu(bool enabled) { twisted_enabled_ = enabled; }
+  // PrepareStep copies d_last, v_last into the node arrays unless they are the state AcceptStep
+  // already copied there from this solver's own integrator (docs/performance.md §26, the same bits);
+  // true: copy always (tests, A/B).
+  void SetCopyStateInPrepareStep(bool always) { copy_state_always_ = always; }
   const BlockTridiagonalTwistedLu<3>& twisted_factorization() const { return twisted_; }
 
   // --- Strong coupling (coupling/coupled_system.h) ---
@@ -158,7 +163,18 @@ class LineSolver final : public NewmarkSystem {
   int num_free_ = 0;
   double max_node_weight_ = 0.0;
 
-  std::vector<Vec3> x_, v_, abar_, uf_, af_, g_, in_;
+  std::vector<Vec3> x_, v_, uf_, af_, g_, in_;
+  // The arrays of the last Evaluate (d, v), copied into x_, v_ by AcceptStep (without top coupling).
+  const double* eval_d_ = nullptr;
+  const double* eval_v_ = nullptr;
+  // The arrays AcceptStep last copied into x_, v_ when they were integrator_'s own d_, v_ (else null):
+  // PrepareStep then finds d_last, v_last in x_, v_ already.
+  const double* accepted_d_ = nullptr;
+  const double* accepted_v_ = nullptr;
+  bool copy_state_always_ = false;
+  // Evaluate's staging of a full block that touches the anchor or the prescribed top: x, v, abar, g,
+  // M a of its kTrussLanes + 1 nodes.
+  std::array<double, 5 * 3 * (kTrussLanes + 1)> stage_{};
   std::vector<double> tension_;
   std::vector<double> seabed_band_m_;  // per node: touchdown smoothing band (SeabedModel)
   Vec3 top_x_ = Vec3::Zero(), top_v_ = Vec3::Zero(), top_a_ = Vec3::Zero();
