@@ -447,6 +447,7 @@ void FloatingSystem::StartDynamics() {
   StcOptions opt;
   opt.solver = coupling() == CouplingKind::kStcGlobal ? StcSolver::kGlobal : StcSolver::kCondensed;
   opt.ordering = ToOrdering(an.coupling.ordering);
+  opt.factor = an.coupling.factorization == FactorKind::kLdlt ? SparseFactor::kLdlt : SparseFactor::kLlt;
   opt.symmetric = an.coupling.symmetric_tangent;
   opt.connection = an.coupling.connection == ConnectionKind::kStiffElement ? StcConnection::kStiffElement
                                                                           : StcConnection::kConstraint;

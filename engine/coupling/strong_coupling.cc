@@ -57,10 +57,15 @@ StrongCoupling::StrongCoupling(std::vector<LineSolver*> lines, std::vector<Vec3>
   }
   FPS_DEMAND(options_.symmetric || options_.solver == StcSolver::kCondensed,
              "the global Cholesky solver needs the symmetric tangent");
+  const bool springs = options_.connection == StcConnection::kStiffElement;
+  // StcOptions::line_iterations: truss lines with the constraint connection, either solver.
+  FPS_DEMAND(options_.line_iterations >= 0, "line iterations " << options_.line_iterations);
+  nesting_ = options_.line_iterations > 0 && !springs;
+  // The global solver reads the lines' symmetric blocks and factorises none of them in Evaluate; a
+  // line its nesting corrects is factorised then (RefineLine, line_factored_).
   const auto mode = !options_.symmetric ? LineSolver::TangentMode::kLu
                     : options_.solver == StcSolver::kCondensed ? LineSolver::TangentMode::kSymmetricLdlt
                                                                : LineSolver::TangentMode::kSymmetricAssembleOnly;
-  const bool springs = options_.connection == StcConnection::kStiffElement;
   FPS_DEMAND(!springs || options_.connection_stiffness_factor > 0.0,
              "connection stiffness factor " << options_.connection_stiffness_factor);
   const int n = num_lines();
@@ -90,13 +95,12 @@ StrongCoupling::StrongCoupling(std::vector<LineSolver*> lines, std::vector<Vec3>
     // The line's factorisation spans its unknowns, plus the top node with the constraint.
     ext_[i] = Eigen::VectorXd::Zero(lines_[i]->num_dofs() + (springs ? 0 : 3));
   }
-  FPS_DEMAND(options_.line_iterations >= 0, "line iterations " << options_.line_iterations);
   nested_.assign(n, NestedLine{});
   nest_in_.assign(n, Vec3::Zero());
   nest_g_.assign(n, Vec3::Zero());
   nest_ref_.assign(n, 0.0);
   nest_x_.resize(n);
-  if (options_.line_iterations > 0 && options_.solver == StcSolver::kCondensed && !springs)
+  if (nesting_)
     for (int i : local_)
       if (!is_frame(i)) nest_x_[i] = Eigen::VectorXd::Zero(lines_[i]->num_dofs());
   k_w_.assign(n, 0.0);
@@ -106,6 +110,7 @@ StrongCoupling::StrongCoupling(std::vector<LineSolver*> lines, std::vector<Vec3>
   seabed_kt_nonzero_.resize(n);
   node_mass_.resize(n);
   refreshed_.assign(n, 0);
+  line_factored_.assign(n, 0);
   for (int i : local_) {
     if (is_frame(i)) continue;
     // Unknown node u is line node j = u + 1; m_j = half the structural and normal added mass of
@@ -508,6 +513,7 @@ bool StrongCoupling::EvaluateTrussLine(int i, const double* d, const double* v, 
   }
   const bool ok = L.Evaluate(d + o, v + o, abar + o, inertia + o, force + o, wl);
   if (wl != nullptr && ok) {
+    line_factored_[i] = L.tangent_mode() != LineSolver::TangentMode::kSymmetricAssembleOnly;
     if (refresh_on) SeabedTangentStale(i, d + o, v + o, *wl, /*store=*/true);
     T_[i] = h_.PointJacobian(fairleads_[i]);
     k_w_[i] = wl->force_x * k_conn_[i];
@@ -561,6 +567,13 @@ StrongCoupling::NestedLine StrongCoupling::RefineLine(int i, const NewmarkIterat
   };
   double l2_prev = std::sqrt(negated_residual());
   if (!(rmax > tolerance_N) || !std::isfinite(l2_prev)) return out;  // passes (a NaN: Step's test)
+  // Global solver: the line's block LDLᵀ of the last tangent, now (the same bits as the condensed
+  // solver's in Evaluate): 988 of the 10 710 line tangents of 3 s of the case study, docs §25.
+  // A line whose factorisation fails is not nested: the next whole-system correction handles it.
+  if (!line_factored_[i]) {
+    if (!L.FactorizeAssembledTangent()) return out;
+    line_factored_[i] = 1;
+  }
   refreshed_[i] = 0;
   const bool lu = L.tangent_mode() == LineSolver::TangentMode::kLu;
   for (int k = 0; k < options_.line_iterations; ++k) {
@@ -611,8 +624,7 @@ StrongCoupling::NestedLine StrongCoupling::RefineLine(int i, const NewmarkIterat
 }
 
 RefineStatus StrongCoupling::Refine(const NewmarkIterate& it) {
-  if (options_.line_iterations == 0 || options_.solver != StcSolver::kCondensed || !have_w_last_)
-    return RefineStatus::kUnchanged;
+  if (!nesting_ || !have_w_last_) return RefineStatus::kUnchanged;
   const auto t0 = Clock::now();
   // Every line against the same tolerance, the test's at the iterate as evaluated.
   const double tol = it.residual_tolerance * ReferenceForce();
@@ -628,7 +640,9 @@ RefineStatus StrongCoupling::Refine(const NewmarkIterate& it) {
     }
     if (!(hull_max <= tol)) return RefineStatus::kUnchanged;
   }
-  const bool refresh_on = options_.seabed_tangent_refresh > 0.0;
+  // The seabed refresh only with the condensed solver: a refreshed line tangent would change the
+  // global matrix, whose factor is the next whole-system correction's (StcOptions).
+  const bool refresh_on = options_.solver == StcSolver::kCondensed && options_.seabed_tangent_refresh > 0.0;
   runner_->ForEach(static_cast<int>(local_.size()), [&](int k) {
     const int i = local_[k];
     nested_[i] = RefineLine(i, it, tol, refresh_on);
@@ -946,7 +960,7 @@ void StrongCoupling::BuildGlobalPattern() {
     for (int r = 0; r <= k; ++r) row_index_.push_back(hull_offset_ + r);
     col_ptr_.push_back(static_cast<int>(row_index_.size()));
   }
-  cholmod_->Analyze(num_dofs_, col_ptr_, row_index_, options_.ordering);
+  cholmod_->Analyze(num_dofs_, col_ptr_, row_index_, options_.ordering, options_.factor);
 }
 
 void StrongCoupling::FillGlobal() {

@@ -95,6 +95,7 @@ const char* ToString(StcConnection c);
 struct StcOptions {
   StcSolver solver = StcSolver::kCondensed;
   SparseOrdering ordering = SparseOrdering::kAmd;  // global solver only
+  SparseFactor factor = SparseFactor::kLlt;        // global solver only: CHOLMOD's LLᵀ or LDLᵀ
   bool symmetric = true;  // must be true for kGlobal
   // Central-difference steps for the hull block: translations [m] and rotations [rad]. Relative
   // errors ~ (step/L)² from truncation and eps |f| / (step k) from round-off; both < 1e-6 for hulls.
@@ -130,8 +131,9 @@ struct StcOptions {
   // the touchdown band; the old factorisation then throws the node through the seabed and back
   // (docs/performance.md §19). Only the Newton matrix changes, never the residual.
   double seabed_tangent_refresh = 0.1;
-  // Nested line iterations (condensed solver, truss lines with the constraint connection; 0 = off): at most this many Newton corrections of a line on its own per whole-system
-  // iteration (NewmarkSystem::Refine). When the system's iterate failed the convergence test while
+  // Nested line iterations (either solver; truss lines with the constraint connection; 0 = off): at
+  // most this many Newton corrections of a line on its own per whole-system iteration
+  // (NewmarkSystem::Refine). When the system's iterate failed the convergence test while
   // the hull's own residual rows pass the residual test, every line whose own rows fail it is
   // corrected with the hull held at the iterate and its top following it: line i solves
   // K_II δx_I = −r_I with its own factorisation (the condensed one: the forward sweep with a zero
@@ -143,6 +145,11 @@ struct StcOptions {
   // increment from the last iterate including the lines' own corrections, θ): the converged state
   // meets the same tests as without nesting. Lines over processes: each part nests its lines, and
   // one exchange in Refine gives every part every line's outcome (the same bits as one process).
+  // Global solver: a line the nesting corrects factorises its last tangent then (block LDLᵀ, as the
+  // condensed solver's; Evaluate only assembles the lines' tangents), the seabed refresh is not
+  // applied inside the nesting (a refreshed line tangent would change the global matrix, and with it
+  // the CHOLMOD factor the next whole-system correction uses), and that factor stays the last
+  // tangent's (modified Newton): the hull's rows change only through T_iᵀ ΔR_i, as above.
   int line_iterations = 2;
 };
 
@@ -326,6 +333,10 @@ class StrongCoupling final : public NewmarkSystem {
   bool have_w_last_ = false;
   std::vector<char> refreshed_;
   int failed_line_ = -1;
+  bool nesting_ = false;  // StcOptions::line_iterations > 0 with the constraint connection
+  // Per line: its ldlt()/factorization() holds the factorisation of its last tangent (always with the
+  // condensed solver; global: once RefineLine has factorised it, LineSolver::FactorizeAssembledTangent).
+  std::vector<char> line_factored_;
   std::vector<double> ref_;                              // per line ReferenceForce at the last Evaluate
   std::vector<std::array<double, 4>> norms_;             // per line Σ r², max |r|, its DOF, max |Δx|
   std::vector<double> send_, recv_;                      // GatherLines buffers (with a reduction)

@@ -27,6 +27,8 @@ const std::vector<std::pair<std::string, CouplingKind>> kCouplings = {
     {"stc-condensed", CouplingKind::kStcCondensed}};
 const std::vector<std::pair<std::string, OrderingKind>> kOrderings = {
     {"natural", OrderingKind::kNatural}, {"amd", OrderingKind::kAmd}, {"metis", OrderingKind::kMetis}};
+const std::vector<std::pair<std::string, FactorKind>> kFactors = {{"llt", FactorKind::kLlt},
+                                                                 {"ldlt", FactorKind::kLdlt}};
 const std::vector<std::pair<std::string, ConnectionKind>> kConnections = {
     {"constraint", ConnectionKind::kConstraint}, {"stiff_element", ConnectionKind::kStiffElement}};
 const std::vector<std::pair<std::string, bool>> kHullJacobian = {{"per_step", true}, {"per_iteration", false}};
@@ -723,6 +725,7 @@ void LoadCouplingSection(ProblemSink& sink, const YAML::Node& node, CouplingSpec
   m.ReadChoice("type", c.kind, kCouplings);
   m.ReadInt("line_substeps", c.line_substeps, Need::kOptional, Range::AtLeast(1, ">= 1"));
   m.ReadChoice("ordering", c.ordering, kOrderings);
+  m.ReadChoice("factorization", c.factorization, kFactors);
   m.ReadBool("symmetric_tangent", c.symmetric_tangent);
   m.ReadChoice("connection", c.connection, kConnections);
   m.ReadDouble("connection_stiffness_factor", c.connection_stiffness_factor, Need::kOptional, Range::Positive());
@@ -882,6 +885,8 @@ void WriteCouplingYaml(std::ostream& o, const CouplingSpec& c) {
   o << "    line_substeps: " << c.line_substeps << "\n";
   for (const auto& [w, v] : kOrderings)
     if (v == c.ordering) o << "    ordering: " << w << "\n";
+  for (const auto& [w, v] : kFactors)
+    if (v == c.factorization) o << "    factorization: " << w << "\n";
   o << "    symmetric_tangent: " << (c.symmetric_tangent ? "true" : "false") << "\n";
   for (const auto& [w, v] : kConnections)
     if (v == c.connection) o << "    connection: " << w << "\n";

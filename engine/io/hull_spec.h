@@ -152,12 +152,14 @@ enum class CouplingKind { kNone, kWkc, kStcGlobal, kStcCondensed };
 // StC: how a line's top node is tied to its fairlead (StcConnection in strong_coupling.h).
 enum class ConnectionKind { kConstraint, kStiffElement };
 enum class OrderingKind { kNatural, kAmd, kMetis };
+enum class FactorKind { kLlt, kLdlt };  // StC global: SparseFactor (engine/solvers/cholmod_solver.h)
 
 struct CouplingSpec {
   CouplingKind kind = CouplingKind::kWkc;  // with a hull; kNone = lines with prescribed tops
   // WkC: analysis.dt_s is the hull step; each line advances in line_substeps steps of dt/k inside it.
   int line_substeps = 1;
   OrderingKind ordering = OrderingKind::kAmd;  // StC global
+  FactorKind factorization = FactorKind::kLlt;  // StC global
   bool symmetric_tangent = true;           // StC (global requires it)
   ConnectionKind connection = ConnectionKind::kConstraint;  // StC
   double connection_stiffness_factor = 1e3;  // kStiffElement: k_c = factor × EA/L0 of the top element
@@ -169,8 +171,8 @@ struct CouplingSpec {
   // its seabed contact tangent changed by more than this fraction of a node's inertia term (0 = off;
   // StcOptions::seabed_tangent_refresh).
   double seabed_tangent_refresh = 0.1;
-  // StC condensed: at most this many Newton corrections of a line on its own per whole-system
-  // iteration (0 = off; StcOptions::line_iterations).
+  // StC (condensed or global): at most this many Newton corrections of a line on its own per
+  // whole-system iteration (0 = off; StcOptions::line_iterations).
   int line_iterations = 2;
 };
 

@@ -126,6 +126,11 @@ class LineSolver final : public NewmarkSystem {
   const Vec3& top_inertia() const { return in_.back(); }
   const Vec3& top_g() const { return g_.back(); }
   const BlockTridiagonalLdlt<3>& ldlt() const { return ldlt_; }
+  // kSymmetricAssembleOnly: the block LDLᵀ of the symmetric tangent the last Evaluate with weights
+  // assembled, on demand, into ldlt() (StrongCoupling's global solver: its nested line iterations
+  // need K_II⁻¹ of only the few lines they correct). The same bits as kSymmetricLdlt's own call
+  // (Evaluate without weights leaves the tangent alone). False if a pivot fails; no allocation.
+  bool FactorizeAssembledTangent() { return ldlt_.Factorize(J_); }
   TangentMode tangent_mode() const { return tangent_mode_; }
 
   // Unknown-node DOF vector from the current state (for the integrator): nodes 1..n-2, and the top

@@ -19,6 +19,8 @@ const char* ToString(SparseOrdering o) {
   return "?";
 }
 
+const char* ToString(SparseFactor f) { return f == SparseFactor::kLdlt ? "ldlt" : "llt"; }
+
 struct CholmodSolver::Impl {
   cholmod_common c{};
   cholmod_sparse* A = nullptr;
@@ -42,12 +44,14 @@ CholmodSolver::~CholmodSolver() {
 }
 
 void CholmodSolver::Analyze(int n, const std::vector<int>& col_ptr, const std::vector<int>& row_index,
-                            SparseOrdering ordering) {
+                            SparseOrdering ordering, SparseFactor factor) {
   FPS_DEMAND(static_cast<int>(col_ptr.size()) == n + 1 && col_ptr[n] == static_cast<int>(row_index.size()),
              "CSC pattern: n=" << n << " col_ptr " << col_ptr.size() << " nnz " << row_index.size());
   cholmod_common* c = &impl_->c;
   n_ = n;
   nnz_ = static_cast<int>(row_index.size());
+  factor_ = factor;
+  factored_ = false;
   col_ptr_ = col_ptr;
   row_index_ = row_index;
   values_.assign(nnz_, 0.0);
@@ -58,10 +62,11 @@ void CholmodSolver::Analyze(int n, const std::vector<int>& col_ptr, const std::v
       : ordering == SparseOrdering::kAmd   ? CHOLMOD_AMD
                                            : CHOLMOD_METIS;
   c->postorder = ordering != SparseOrdering::kNatural;
-  // A simplicial LL^T: the matrix is a set of bands (lines) joined by one dense 6-column border
-  // (the hull); supernodes gain nothing at these sizes and simplicial refactorisation reuses L.
+  // Simplicial: the matrix is a set of bands (lines) joined by one dense 6-column border (the hull);
+  // supernodes gain nothing at these sizes and simplicial refactorisation reuses L. final_ll
+  // selects LLᵀ (1) or LDLᵀ (0) for the numeric factor (SparseFactor).
   c->supernodal = CHOLMOD_SIMPLICIAL;
-  c->final_ll = 1;
+  c->final_ll = factor == SparseFactor::kLlt ? 1 : 0;
   // (1) The fill-reducing permutation P of the pattern as given (with its postorder).
   cholmod_sparse* a0 = cholmod_allocate_sparse(n, n, nnz_, /*sorted=*/1, /*packed=*/1, /*stype=*/1, CHOLMOD_REAL, c);
   FPS_DEMAND(a0 != nullptr, "cholmod_allocate_sparse failed for n=" << n << " nnz=" << nnz_);
@@ -120,15 +125,32 @@ bool CholmodSolver::Factorize() {
   cholmod_common* c = &impl_->c;
   double* ax = static_cast<double*>(impl_->A->x);
   for (int k = 0; k < nnz_; ++k) ax[map_[k]] = values_[k];
+  factored_ = false;
   const int ok = cholmod_factorize(impl_->A, impl_->L, c);
-  if (!ok || c->status != CHOLMOD_OK || impl_->L->minor < static_cast<size_t>(n_)) {
+  std::size_t minor = impl_->L->minor;
+  bool not_posdef = c->status == CHOLMOD_NOT_POSDEF;
+  if (ok && c->status == CHOLMOD_OK && minor >= static_cast<std::size_t>(n_) && factor_ == SparseFactor::kLdlt) {
+    // CHOLMOD's LDLᵀ fails only on a zero pivot (it factorises indefinite matrices): the first
+    // D_kk that is not > 0 (or is NaN) is where LLᵀ would have stopped. D_kk is the first entry of
+    // the simplicial factor's column k. n reads: 0.13 M instructions against the LDLᵀ's 10.4 M for
+    // the case study's 18 300 DOF (docs/performance.md §25).
+    const int* lp = static_cast<const int*>(impl_->L->p);
+    const double* lx = static_cast<const double*>(impl_->L->x);
+    for (int k = 0; k < n_; ++k)
+      if (!(lx[lp[k]] > 0.0)) {
+        minor = static_cast<std::size_t>(k);
+        not_posdef = true;
+        break;
+      }
+  }
+  if (!ok || c->status != CHOLMOD_OK || minor < static_cast<std::size_t>(n_)) {
     // The column in the given numbering (the factor's column k is the given DOF perm[k]).
-    const std::size_t minor = impl_->L->minor;
     const std::string where = minor < static_cast<std::size_t>(n_) ? std::to_string(perm_[minor]) : std::to_string(minor);
-    error_ = c->status == CHOLMOD_NOT_POSDEF ? "matrix not positive definite at column " + where
-                                             : "cholmod_factorize failed, status " + std::to_string(c->status);
+    error_ = not_posdef ? "matrix not positive definite at column " + where
+                        : "cholmod_factorize failed, status " + std::to_string(c->status);
     return false;
   }
+  factored_ = true;
   return true;
 }
 
@@ -153,13 +175,13 @@ Eigen::MatrixXd CholmodSolver::DenseMatrix() const {
 }
 
 double CholmodSolver::rcond() const {
-  if (!impl_->L || !impl_->L->is_ll || impl_->L->minor < static_cast<size_t>(n_)) return 0.0;
+  if (!impl_->L || !factored_) return 0.0;
   return cholmod_rcond(impl_->L, &impl_->c);
 }
 
 double CholmodSolver::factor_nnz() const {
   const cholmod_factor* L = impl_->L;
-  if (!L || !L->is_ll || L->is_super) return L ? static_cast<double>(L->nzmax) : 0.0;
+  if (!L || !factored_ || L->is_super) return L ? static_cast<double>(L->nzmax) : 0.0;
   double s = 0.0;
   const int* nz = static_cast<const int*>(L->nz);
   for (size_t j = 0; j < L->n; ++j) s += nz[j];

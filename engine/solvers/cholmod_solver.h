@@ -18,6 +18,11 @@ namespace fps::engine {
 
 enum class SparseOrdering { kNatural, kAmd, kMetis };
 const char* ToString(SparseOrdering o);
+// The numeric factor: LLᵀ (square roots on the diagonal) or LDLᵀ (unit L, D diagonal; no square
+// roots). Both simplicial, on the same pattern and elimination tree; CHOLMOD's LDLᵀ accepts any
+// nonzero pivot, so Factorize checks D > 0 itself and reports the first pivot that is not.
+enum class SparseFactor { kLlt, kLdlt };
+const char* ToString(SparseFactor f);
 
 class CholmodSolver {
  public:
@@ -29,20 +34,22 @@ class CholmodSolver {
   // The upper triangle of an n×n symmetric matrix in compressed-column form (row indices ascending
   // within each column, diagonal included). Runs the symbolic analysis with the ordering.
   void Analyze(int n, const std::vector<int>& col_ptr, const std::vector<int>& row_index,
-               SparseOrdering ordering);
+               SparseOrdering ordering, SparseFactor factor = SparseFactor::kLlt);
   // The numerical values of the pattern's entries, in pattern order; fill before Factorize.
   double* values();
   int nnz() const { return nnz_; }
   // Numeric Cholesky factorisation of the current values; false if not positive definite.
   bool Factorize();
+  SparseFactor factor() const { return factor_; }
   // Solves A x = b in place.
   void Solve(double* b);
 
   // Nonzeros of the factor L (fill-in), after Factorize.
   double factor_nnz() const;
   // CHOLMOD's rough reciprocal condition estimate of A after Factorize (cholmod_rcond: the ratio of
-  // the smallest to the largest diagonal entry of the factor, squared for LLᵀ). An order of
-  // magnitude, not a bound; 0 before a successful Factorize.
+  // the smallest to the largest diagonal entry of the factor, squared for LLᵀ, of D for LDLᵀ: the
+  // same number, D_kk = L_kk²). An order of magnitude, not a bound; 0 unless the last Factorize
+  // succeeded.
   double rcond() const;
   int n() const { return n_; }
   // The full symmetric matrix of the current values, dense (diagnostics and tests: allocates).
@@ -54,6 +61,8 @@ class CholmodSolver {
   Impl* impl_;
   int n_ = 0;
   int nnz_ = 0;
+  SparseFactor factor_ = SparseFactor::kLlt;
+  bool factored_ = false;  // the last Factorize succeeded
   std::string error_;
   // The pattern as given and its values (values()); perm_[k]: the given DOF at the factor's
   // column k (CHOLMOD's fill-reducing ordering, found once); map_[k]: where given entry k sits in
