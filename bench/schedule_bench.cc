@@ -22,7 +22,8 @@
 //   of as many lines (scenarios/case_study/semisub_<lines>.yaml, read from $FPS_CASE_STUDY_DIR, default
 //   scenarios/case_study under the working directory: run from the source tree): its hull (Morison
 //   members, radiation memory, excitation, drift, 200 wave components) and mixed lines. Its files
-//   are schedule_<coupling>_<lines>_case_study.csv; both CSVs end with a `system` column.
+//   are schedule_<coupling>_<lines>_case_study.csv; both CSVs end with a `system` column. 2: the case
+//   study with the pipelined weak coupling (docs/performance.md §28), schedule_wkc_63_case_study_pipelined.csv.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -270,18 +271,22 @@ tasks::StepProfile HullOverlappedWhatIf(const tasks::StepProfile& typical, int l
   return p;
 }
 
-// The system of BM_SchedulePredict: 0 the taut spread, 1 the case study's model of n lines.
+// The system of BM_SchedulePredict: 0 the taut spread, 1 the case study's model of n lines, 2 the
+// same with the pipelined weak coupling (one phase a step, the hull's RK4 in line 0's task).
 engine::Scenario PredictScenario(int n, engine::CouplingKind kind, int system) {
   if (system == 0) return bench::TautSpreadScenario(n, kind);
   const char* d = std::getenv("FPS_CASE_STUDY_DIR");
   const std::string dir = d != nullptr && *d != '\0' ? std::string(d) : std::string("scenarios/case_study");
   engine::Scenario sc = engine::LoadScenarioFile(dir + "/semisub_" + std::to_string(n) + ".yaml");
   sc.analysis.coupling.kind = kind;
+  sc.analysis.coupling.pipelined = system == 2;  // docs/performance.md §28
   sc.analysis.dt_s = kDt;
   return sc;
 }
 
-const char* SystemLabel(int system) { return system == 0 ? "taut_spread" : "case_study"; }
+const char* SystemLabel(int system) {
+  return system == 0 ? "taut_spread" : system == 1 ? "case_study" : "case_study_pipelined";
+}
 
 void BM_SchedulePredict(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
@@ -315,7 +320,7 @@ void BM_SchedulePredict(benchmark::State& state) {
       const std::int64_t first_phase = rec.phases_started();
       wall1 = RecordSteps(&sys, &rec, kSteps);
       prof = tasks::RecordedStepProfiles(rec);
-      hull_phases = sys.hull_build().members != nullptr && kind == engine::CouplingKind::kWkc;
+      hull_phases = sys.hull_build().members != nullptr && kind == engine::CouplingKind::kWkc && system != 2;
       graph_in_situ = tasks::OverheadFromRecording(rec, first_phase, rec.phases_started());
       // For the record: the same fit on empty bodies (it misses the cold-cache part).
       graph_empty = tasks::MeasureDispatchOverhead(&graph1, n, 200);
@@ -379,7 +384,7 @@ void BM_SchedulePredict(benchmark::State& state) {
 
     const std::string dir = CsvDir();
     const std::string path = dir + "/schedule_" + CouplingLabel(kind) + "_" + std::to_string(n) +
-                             (system == 0 ? "" : "_case_study") + ".csv";
+                             (system == 0 ? "" : system == 1 ? "_case_study" : "_case_study_pipelined") + ".csv";
     std::FILE* f = std::fopen(path.c_str(), "w");
     const std::string summary_path = dir + "/schedule_summary.csv";
     std::FILE* fsum = std::fopen(summary_path.c_str(), "a");
@@ -498,6 +503,7 @@ void PredictArgs(benchmark::internal::Benchmark* b) {
                    static_cast<int>(engine::CouplingKind::kStcGlobal)})
     for (int n : {8, 16, 30, 63}) b->Args({n, kind, 0});
   b->Args({63, static_cast<int>(engine::CouplingKind::kWkc), 1});  // the case study's 63-line model
+  b->Args({63, static_cast<int>(engine::CouplingKind::kWkc), 2});  // ... with the pipelined WkC (§28)
   b->ArgNames({"lines", "coupling", "system"})->Unit(benchmark::kMillisecond)->Iterations(1);
 }
 BENCHMARK(BM_SchedulePredict)->Apply(PredictArgs);

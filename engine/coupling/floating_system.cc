@@ -430,8 +430,16 @@ void FloatingSystem::StartDynamics() {
     for (auto& t : tops_) tops.push_back(t.get());
     weak_ = std::make_unique<WeakCoupling>(lines, tops, fairleads_, LineSubsteps(), hull_.model.get(), schedule_,
                                            runner_, frames, rotations);
-    // The members' next first RK4 stage inside the line phase (same bits, one hull phase fewer).
-    if (hull_.members != nullptr && num_lines() > 0) weak_->SetLookahead(hull_.members);
+    if (an.coupling.pipelined) {
+      // The hull's RK4 runs inside line 0's task: its members on a serial runner there (same
+      // chunks, so the same bits), no look-ahead.
+      if (hull_.members != nullptr)
+        hull_.members->SetRunner(&members_serial_, std::max(1, std::min(kHullStripChunks, num_lines())));
+      weak_->SetPipelined(true);
+    } else if (hull_.members != nullptr && num_lines() > 0) {
+      // The members' next first RK4 stage inside the line phase (same bits, one hull phase fewer).
+      weak_->SetLookahead(hull_.members);
+    }
     weak_->PlaceFairleads(hull0_);
     for (int i = 0; i < num_lines(); ++i) {
       if (!StartLineDynamics(i, params, line_newton)) {

@@ -155,6 +155,7 @@ class FloatingSystem {
 
   Scenario scenario_;
   ParallelRunner* runner_;
+  SerialRunner members_serial_;  // the hull members' runner inside a pipelined WkC step's task
   std::unique_ptr<Ocean> fluid_;
   std::vector<std::unique_ptr<BuiltLine>> built_;
   std::vector<std::unique_ptr<FairleadMotion>> tops_;

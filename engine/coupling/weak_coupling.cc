@@ -88,8 +88,10 @@ class WeakCoupling::StageLoads final : public RigidBodyLoads {
   void Evaluate(const RigidBodyState& s, double t_s, HullLoads& out) override {
     w_->hull_->Loads(s, w_->ContextAt(t_s), &out);
     w_->last_loads_ = out;
-    out.force += w_->line_force_;
-    out.moment += w_->line_moment_;
+    Vec3 f, m;
+    w_->LineLoadsAt(t_s, &f, &m);
+    out.force += f;
+    out.moment += m;
   }
 
  private:
@@ -121,7 +123,23 @@ WeakCoupling::WeakCoupling(std::vector<LineSolver*> lines, std::vector<FairleadM
     FPS_DEMAND(is_frame(static_cast<int>(i)) ? rotations_[i] != nullptr : lines_[i] != nullptr, "line " << i);
 }
 
+void WeakCoupling::SetPipelined(bool on) {
+  FPS_DEMAND(!on || ahead_ == nullptr, "a pipelined weak coupling has no look-ahead");
+  pipelined_ = on;
+}
+
+void WeakCoupling::LineLoadsAt(double t, Vec3* force, Vec3* moment) const {
+  *force = line_force_;
+  *moment = line_moment_;
+  if (!pipelined_ || !have_prev_) return;
+  // F_n + (t − t_n) (F_n − F_{n−1}) / (t_n − t_{n−1}), t_n = t_ (the loads were reduced at t_).
+  const double w = (t - t_) / (t_ - t_prev_loads_);
+  *force += w * (line_force_ - prev_force_);
+  *moment += w * (line_moment_ - prev_moment_);
+}
+
 void WeakCoupling::SetLookahead(MorisonHull* members) {
+  FPS_DEMAND(members == nullptr || !pipelined_, "a pipelined weak coupling has no look-ahead");
   FPS_DEMAND(members == nullptr || members->chunks() <= std::max<int>(1, static_cast<int>(lines_.size())),
              "look-ahead chunks " << members->chunks() << " for " << lines_.size() << " lines");
   ahead_ = members;
@@ -156,6 +174,7 @@ void WeakCoupling::ReduceLineLoads() {
 void WeakCoupling::Start(const RigidBodyState& s0, double t0) {
   state_ = s0;
   t_ = t0;
+  have_ahead_ = have_prev_ = false;
   const BodyPointFrame frame(state_);
   for (std::size_t i = 0; i < lines_.size(); ++i) {
     if (is_frame(static_cast<int>(i))) {
@@ -168,7 +187,25 @@ void WeakCoupling::Start(const RigidBodyState& s0, double t0) {
   ReduceLineLoads();
 }
 
+// Line i's task over [t_, t_ + dt]: its fairlead (and a frame line's top rotation) on the curve from
+// s0 to s1, its substeps, and the moment of its top force about the CG at t_ + dt.
+void WeakCoupling::AdvanceLine(int i, double dt, const RigidBodyState& s0, const RigidBodyState& s1,
+                               const BodyPointFrame& f0, const BodyPointFrame& f1) {
+  const double t_new = t_ + dt;
+  tops_[i]->SetSegment(t_, PointOf(f0, fairleads_[i]), t_new, PointOf(f1, fairleads_[i]));
+  if (is_frame(i)) {
+    rotations_[i]->SetSegment(t_, s0, t_new, s1);
+    results_[i] = AdvanceInSubsteps(*frames_[i], dt, substeps_[i]);
+    const FrameLineSolver& L = *frames_[i];
+    line_moments_[i] = MomentAboutCg(f1, s1.position, fairleads_[i], L.top_force()) + L.top_moment();
+    return;
+  }
+  results_[i] = AdvanceInSubsteps(*lines_[i], dt, substeps_[i]);
+  line_moments_[i] = MomentAboutCg(f1, s1.position, fairleads_[i], lines_[i]->top_force());
+}
+
 WkcStepReport WeakCoupling::Step(double dt) {
+  if (pipelined_ && !lines_.empty()) return StepPipelined(dt);
   const auto t0 = Clock::now();
   const RigidBodyState s0 = state_;
   StageLoads stage(this);
@@ -200,16 +237,7 @@ WkcStepReport WeakCoupling::Step(double dt) {
       hull_->Prefetch(t_new + dt);
     }
     for (int c = (i + n - 1) % n; c < ahead_chunks; c += n) ahead_->AheadChunk(c);
-    tops_[i]->SetSegment(t_, PointOf(f0, fairleads_[i]), t_new, PointOf(f1, fairleads_[i]));
-    if (is_frame(i)) {
-      rotations_[i]->SetSegment(t_, s0, t_new, s1);
-      results_[i] = AdvanceInSubsteps(*frames_[i], dt, substeps_[i]);
-      const FrameLineSolver& L = *frames_[i];
-      line_moments_[i] = MomentAboutCg(f1, s1.position, fairleads_[i], L.top_force()) + L.top_moment();
-      return;
-    }
-    results_[i] = AdvanceInSubsteps(*lines_[i], dt, substeps_[i]);
-    line_moments_[i] = MomentAboutCg(f1, s1.position, fairleads_[i], lines_[i]->top_force());
+    AdvanceLine(i, dt, s0, s1, f0, f1);
   });
   const auto t2 = Clock::now();
   timings_.lines += Seconds(t1, t2);
@@ -220,7 +248,53 @@ WkcStepReport WeakCoupling::Step(double dt) {
   ReduceLineLoads();
   timings_.reduction += Seconds(t2, Clock::now());
   ++timings_.steps;
+  return Report();
+}
 
+WkcStepReport WeakCoupling::StepPipelined(double dt) {
+  const auto t0 = Clock::now();
+  const double t_new = t_ + dt;
+  if (!have_ahead_ || ahead_dt_ != dt) {
+    // The hull's step [t_n, t_{n+1}] here, before the phase (the first step, or another step size).
+    StageLoads stage(this);
+    hull_ahead_ = Rk4Step(hull_->properties(), state_, t_, dt, stage);
+    ahead_dt_ = dt;
+    have_ahead_ = true;
+  }
+  const RigidBodyState s0 = state_, s1 = hull_ahead_;
+  RigidBodyState s2;
+  const auto t1 = Clock::now();
+  timings_.hull += Seconds(t0, t1);
+  // One phase: line 0's task first accepts s_{n+1} into the hull models with memory and integrates
+  // the hull over [t_{n+1}, t_{n+2}] with the extrapolated line loads (StageLoads reads line_force_,
+  // line_moment_, prev_*: no task writes them; it writes last_loads_, which no task reads); every
+  // task then advances its line as Step's phase does.
+  const BodyPointFrame f0(s0), f1(s1);
+  const int n = static_cast<int>(lines_.size());
+  runner_->ForEach(n, [&](int i) {
+    if (i == 0) {
+      hull_->AcceptStep(s1, t_new);
+      StageLoads stage(this);
+      s2 = Rk4Step(hull_->properties(), s1, t_new, dt, stage);
+    }
+    AdvanceLine(i, dt, s0, s1, f0, f1);
+  });
+  const auto t2 = Clock::now();
+  timings_.lines += Seconds(t1, t2);  // the hull's overlapped step included
+  prev_force_ = line_force_;
+  prev_moment_ = line_moment_;
+  t_prev_loads_ = t_;
+  have_prev_ = true;
+  state_ = s1;
+  hull_ahead_ = s2;
+  t_ = t_new;
+  ReduceLineLoads();
+  timings_.reduction += Seconds(t2, Clock::now());
+  ++timings_.steps;
+  return Report();
+}
+
+WkcStepReport WeakCoupling::Report() const {
   WkcStepReport rep;
   for (std::size_t i = 0; i < lines_.size(); ++i) {
     rep.newton_iterations += results_[i].iterations;

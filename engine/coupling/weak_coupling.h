@@ -14,6 +14,19 @@
 // line's moment as well: M_CG += r_f × F + top_moment() (top_moment about the top node). A pinned
 // top follows the position only (its optional bend-stiffener spring turns with the hull).
 // Written as the loop above, the lag is: the hull step uses the line loads of the start of the step.
+//
+// Pipelined (SetPipelined, analysis.coupling.pipelined): the hull runs one step ahead of the lines.
+// Entering step [t_n, t_{n+1}] the hull's s_{n+1} is known already; in ONE parallel phase the lines
+// advance over [t_n, t_{n+1}] (their fairleads as in 2. above, from s_n and s_{n+1}) while line 0's
+// task, before its line, integrates the hull over [t_{n+1}, t_{n+2}] (RK4 as in 1.) with the line
+// loads extrapolated linearly in time from their values at t_n and t_{n-1}:
+//   F(t) = F_n + (t − t_n) (F_n − F_{n−1}) / (t_n − t_{n−1})   (force, and moment about the CG),
+// then 4. gives F_{n+1}. The held load of the paper's scheme is off by O(Δt) over the step (a
+// first-order lag); the extrapolated one by O(Δt²), so the coupling is second order. No phase of
+// the hull precedes the lines any more: the hull's RK4 overlaps them (docs/performance.md §28). The
+// first step (and a step of another size than the one before) integrates the hull serially first,
+// with F_{n−1} = F_n at the start (the held load). The members then run on a serial runner inside
+// that task (a task cannot start a phase of its own runner): same bits, no look-ahead.
 #include <chrono>
 #include <string>
 #include <vector>
@@ -80,6 +93,9 @@ class WeakCoupling {
   // phase, chunk c in line task (c + 1) mod n (MorisonHull::BeginAhead): one hull phase fewer per
   // step, the same bits. Needs members->chunks() <= the number of lines.
   void SetLookahead(MorisonHull* members);
+  // The pipelined scheme above (call before Start; off by default). Not with a look-ahead.
+  void SetPipelined(bool on);
+  bool pipelined() const { return pipelined_; }
 
   const RigidBodyState& state() const { return state_; }
   double time() const { return t_; }
@@ -96,6 +112,12 @@ class WeakCoupling {
   class StageLoads;
   LoadContext ContextAt(double t) const;
   void ReduceLineLoads();
+  WkcStepReport Report() const;
+  // The line loads the hull's RK4 sees at time t: held (the paper's scheme), or extrapolated.
+  void LineLoadsAt(double t, Vec3* force, Vec3* moment) const;
+  WkcStepReport StepPipelined(double dt);
+  void AdvanceLine(int i, double dt, const RigidBodyState& s0, const RigidBodyState& s1, const BodyPointFrame& f0,
+                   const BodyPointFrame& f1);
 
   std::vector<LineSolver*> lines_;
   std::vector<FairleadMotion*> tops_;
@@ -114,6 +136,12 @@ class WeakCoupling {
   std::vector<Vec3> line_moments_;  // per line: its top force's moment about the CG (ReduceLineLoads)
   HullLoads last_loads_;
   WkcTimings timings_;
+  // Pipelined: the hull's state at t_ + ahead_dt_ (hull_ahead_, have_ahead_), and the line loads of the step
+  // before (prev_*, at t_prev_loads_; have_prev_) for the extrapolation; line_force_ is at t_.
+  bool pipelined_ = false, have_ahead_ = false, have_prev_ = false;
+  RigidBodyState hull_ahead_;
+  double ahead_dt_ = 0.0, t_prev_loads_ = 0.0;
+  Vec3 prev_force_ = Vec3::Zero(), prev_moment_ = Vec3::Zero();
 };
 
 }  // namespace fps::engine

@@ -724,6 +724,7 @@ void LoadCouplingSection(ProblemSink& sink, const YAML::Node& node, CouplingSpec
   MapReader m(sink, node, "analysis.coupling");
   m.ReadChoice("type", c.kind, kCouplings);
   m.ReadInt("line_substeps", c.line_substeps, Need::kOptional, Range::AtLeast(1, ">= 1"));
+  m.ReadBool("pipelined", c.pipelined);
   m.ReadChoice("ordering", c.ordering, kOrderings);
   m.ReadChoice("factorization", c.factorization, kFactors);
   m.ReadBool("symmetric_tangent", c.symmetric_tangent);
@@ -735,6 +736,9 @@ void LoadCouplingSection(ProblemSink& sink, const YAML::Node& node, CouplingSpec
   m.ReadDouble("seabed_tangent_refresh", c.seabed_tangent_refresh, Need::kOptional, Range::NonNegative());
   m.ReadInt("line_iterations", c.line_iterations, Need::kOptional, Range::AtLeast(0, ">= 0"));
   m.Finish();
+  if (c.pipelined && c.kind != CouplingKind::kWkc)
+    sink.Add("analysis.coupling.pipelined", m.MarkOf("pipelined"),
+             "is a weak-coupling scheme: true needs type wkc (strong coupling solves the hull with the lines)");
   if (c.kind == CouplingKind::kStcGlobal && !c.symmetric_tangent)
     sink.Add("analysis.coupling.symmetric_tangent", m.MarkOf("symmetric_tangent"),
              "must be true for type stc-global (the global Cholesky factorisation needs a symmetric matrix)");
@@ -883,6 +887,7 @@ void WriteCouplingYaml(std::ostream& o, const CouplingSpec& c) {
   o << "  coupling:\n";
   o << "    type: " << CouplingName(c.kind) << "\n";
   o << "    line_substeps: " << c.line_substeps << "\n";
+  o << "    pipelined: " << (c.pipelined ? "true" : "false") << "\n";
   for (const auto& [w, v] : kOrderings)
     if (v == c.ordering) o << "    ordering: " << w << "\n";
   for (const auto& [w, v] : kFactors)

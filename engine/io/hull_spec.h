@@ -158,6 +158,8 @@ struct CouplingSpec {
   CouplingKind kind = CouplingKind::kWkc;  // with a hull; kNone = lines with prescribed tops
   // WkC: analysis.dt_s is the hull step; each line advances in line_substeps steps of dt/k inside it.
   int line_substeps = 1;
+  // WkC: the hull one step ahead of the lines, the line loads extrapolated (WeakCoupling::SetPipelined).
+  bool pipelined = false;
   OrderingKind ordering = OrderingKind::kAmd;  // StC global
   FactorKind factorization = FactorKind::kLlt;  // StC global
   bool symmetric_tangent = true;           // StC (global requires it)

@@ -95,6 +95,11 @@ int Run(const std::vector<std::string>& argv) {
         problems.push_back({l.source.path + ".dt_s",
                             "a line's own time step needs weak coupling (StC advances every line with the system step)",
                             file, l.source.line});
+  if (!stc && sc.analysis.coupling.pipelined)
+    problems.push_back({"analysis.coupling.pipelined",
+                        "run-distributed runs the paper's weak coupling (held line loads); the pipelined scheme runs "
+                        "in one process (use fpsflow run)",
+                        file, 0});
   for (const auto& l : sc.lines)
     if (engine::LineHasFrames(sc, l))
       problems.push_back({l.source.path, "line '" + l.name + "' has frame elements: run-distributed runs truss lines "

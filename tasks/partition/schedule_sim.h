@@ -98,8 +98,8 @@ double SimulatePhase(std::span<const double> cost_s, const Assignment& a, bool p
 // What-if for the 16-core target (issue 7; bench/README.md, "Schedules"): a step whose chain of
 // hull phases runs CONCURRENTLY with one phase of independent tasks. That is the schedule of a
 // pipelined weak coupling, in which the lines of step n advance while the hull integrates step n+1
-// with line loads extrapolated from the steps before (a coupling scheme fpsflow does not have: it
-// would need its own verification). The chain is a sequence of stages, each a serial part and
+// with line loads extrapolated from the steps before (analysis.coupling.pipelined; the engine runs
+// the hull's RK4 there as one task, this simulates it as the parallel chain). The chain is a sequence of stages, each a serial part and
 // then its chunks (any core), the next stage's serial part waiting for every chunk of the one
 // before; then the chain's tail (serial). The independent tasks are spawned by core 0 after the
 // chain's start, one per_spawn each. Greedy list scheduling as kPerIndex (ideal work stealing),
