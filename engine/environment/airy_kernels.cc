@@ -1,5 +1,14 @@
+// Every loop here is compiled without -ftrapping-math's assumption that a floating-point operation
+// may trap (the project never unmasks FP exceptions: no feenableexcept anywhere). GCC otherwise
+// sinks each lane's e^x polynomial and the e^{-2kh}/sq division under their selects and may not
+// execute them speculatively, so the AVX2 and SSE2 variants of the depth loops stayed scalar (one
+// vdivsd and one scalar e^x per component; AVX-512F masked them). This changes no value: the same
+// IEEE-754 operations, rounding and order (-ffp-contract=off still holds); only exception flags of
+// discarded lanes, which nothing reads.
+#pragma GCC optimize("no-trapping-math")
 #include "engine/environment/airy_kernels.h"
 
+#include <algorithm>
 #include <atomic>
 
 #include "engine/core/fast_exp.h"
@@ -15,9 +24,41 @@ constexpr std::size_t kL = kAiryLanes;
 // airy_waves.cc).
 constexpr double kNegligibleExponent = 37.5;
 
+// The depth loops' split: the first multiple of kL from which every lane j < m has
+// x2 = 2 k_j (z'+h) >= kNegligibleExponent, or is padding. There the general form's
+// em = -1, so C = ekz (2 + em) = ekz · 1 and S = ekz (-em) = ekz · 1 are ekz exactly, and the
+// tail's loop takes C = S = ekz without the division e^{-2kh} / e^{2kz'} and its select (the same
+// doubles, so the same bits). The components are sorted by k (soa.sorted_count) and fl(fl(2 k) ζ)
+// is nondecreasing in k for ζ >= 0, so a bisection finds the first such component; padding lanes
+// (k = 0, e^{-2kh} = 0, 1/(1 - e^{-2kh}) = 1) give e^{0} = 1, em = 0/1 - 1 = -1 in the general
+// form too. In the case-study sea at z' = -50 m only k < 37.5/3500 = 0.011 rad/m (periods above
+// ≈ 19 s) need the general form. Returns m (no split) when the order is unknown (sorted_count 0).
+inline std::size_t NegligibleTailFrom(const AirySoa& soa, std::size_t m, double zeta) {
+  const std::size_t n = std::min(m, soa.sorted_count);
+  if (n == 0 || !(zeta >= 0.0)) return m;
+  const double* k = soa.k.data();
+  std::size_t lo = 0, hi = n;  // the first j < n with x2 >= kNegligibleExponent, else n
+  while (lo < hi) {
+    const std::size_t mid = lo + (hi - lo) / 2;
+    if (2.0 * k[mid] * zeta >= kNegligibleExponent) {
+      hi = mid;
+    } else {
+      lo = mid + 1;
+    }
+  }
+  // lo == n < m: lanes n.. are padding (n = sorted_count, the real components); lo == n == m: none.
+  if (lo == n && n == m) return m;
+  return std::min(m, (lo + kL - 1) / kL * kL);
+}
+
 // The loop bodies, inlined into one function per instruction set below.
+// kRate: also Σ a ω sin θ into *rate (AiryPhasesElevationAndRate), its lane partials with the same
+// operations in the same order as AiryElevationRate's, so the bits are those of the two-call path;
+// here on the variant's vector width (AiryElevationRate is compiled for the baseline only).
+template <bool kRate>
 [[gnu::always_inline]] inline double PhasesBody(const AirySoa& soa, double x, double y, double t,
-                                                double* __restrict cos_out, double* __restrict sin_out) {
+                                                double* __restrict cos_out, double* __restrict sin_out,
+                                                double* rate) {
   const std::size_t m = soa.count;
   const double* __restrict kx = soa.kx.data();
   const double* __restrict ky = soa.ky.data();
@@ -34,6 +75,17 @@ constexpr double kNegligibleExponent = 37.5;
   double acc[kL] = {};
   for (std::size_t j0 = 0; j0 < m; j0 += kL)
     for (std::size_t l = 0; l < kL; ++l) acc[l] += amp[j0 + l] * cos_out[j0 + l];
+  if constexpr (kRate) {
+    // A loop of its own: with both sums in one, GCC's AVX2 variant took 1 565 more instructions per
+    // 200-component call (callgrind) than the two loops.
+    const double* __restrict a1 = soa.a_omega.data();
+    double acc_r[kL] = {};
+    for (std::size_t j0 = 0; j0 < m; j0 += kL)
+      for (std::size_t l = 0; l < kL; ++l) acc_r[l] += a1[j0 + l] * sin_out[j0 + l];
+    double r = 0.0;
+    for (std::size_t l = 0; l < kL; ++l) r += acc_r[l];
+    *rate = r;
+  }
   double eta = 0.0;
   for (std::size_t l = 0; l < kL; ++l) eta += acc[l];
   return eta;
@@ -52,7 +104,8 @@ constexpr double kNegligibleExponent = 37.5;
   double* __restrict ah = scratch + m;      // a ω² C sin θ
   double* __restrict uw = scratch + 2 * m;  // a ω S sin θ
   double* __restrict aw = scratch + 3 * m;  // a ω² S cos θ
-  for (std::size_t j = 0; j < m; ++j) {
+  const std::size_t tail = NegligibleTailFrom(soa, m, zeta);
+  for (std::size_t j = 0; j < tail; ++j) {
     const double e_kz = FastExpNonPositive(k[j] * ze);
     const double ekz = e_kz * inv[j];
     const double x2 = 2.0 * k[j] * zeta;
@@ -65,6 +118,13 @@ constexpr double kNegligibleExponent = 37.5;
     ah[j] = a2[j] * C * sn[j];
     uw[j] = a1[j] * S * sn[j];
     aw[j] = a2[j] * S * cs[j];
+  }
+  for (std::size_t j = tail; j < m; ++j) {  // C = S = ekz (NegligibleTailFrom)
+    const double C = FastExpNonPositive(k[j] * ze) * inv[j];
+    uh[j] = a1[j] * C * cs[j];
+    ah[j] = a2[j] * C * sn[j];
+    uw[j] = a1[j] * C * sn[j];
+    aw[j] = a2[j] * C * cs[j];
   }
   const double* __restrict cd = soa.cos_dir.data();
   const double* __restrict sd = soa.sin_dir.data();
@@ -97,14 +157,15 @@ constexpr double kNegligibleExponent = 37.5;
                                                  double zdot, double* __restrict scratch,
                                                  double out[12]) {
   const double* __restrict k = soa.k.data();
-  const double* __restrict om = soa.omega.data();
   const double* __restrict inv = soa.inv_one_minus_e2kh.data();
   const double* __restrict e2 = soa.e_minus_2kh.data();
   const double* __restrict a1 = soa.a_omega.data();
   const double* __restrict a2 = soa.a_omega2.data();
+  const double* __restrict a3v = soa.a_omega3.data();
   double* __restrict cc = scratch;      // C
   double* __restrict ss = scratch + m;  // S
-  for (std::size_t j = 0; j < m; ++j) {  // C and S exactly as DepthBody
+  const std::size_t tail = NegligibleTailFrom(soa, m, zeta);
+  for (std::size_t j = 0; j < tail; ++j) {  // C and S exactly as DepthBody
     const double e_kz = FastExpNonPositive(k[j] * ze);
     const double ekz = e_kz * inv[j];
     const double x2 = 2.0 * k[j] * zeta;
@@ -112,6 +173,11 @@ constexpr double kNegligibleExponent = 37.5;
     const double em = (x2 < kNegligibleExponent && sq > 0.0) ? e2[j] / sq - 1.0 : -1.0;
     cc[j] = ekz * (2.0 + em);
     ss[j] = ekz * (-em);
+  }
+  for (std::size_t j = tail; j < m; ++j) {  // C = S = ekz (NegligibleTailFrom)
+    const double ekz = FastExpNonPositive(k[j] * ze) * inv[j];
+    cc[j] = ekz;
+    ss[j] = ekz;
   }
   const double* __restrict cd = soa.cos_dir.data();
   const double* __restrict sd = soa.sin_dir.data();
@@ -124,7 +190,7 @@ constexpr double kNegligibleExponent = 37.5;
       const std::size_t j = j0 + l;
       const double C = cc[j], S = ss[j];
       const double c = cs[j], s = sn[j];
-      const double a3 = a2[j] * om[j];  // a ω³
+      const double a3 = a3v[j];  // a ω³, the product a2[j] * om[j] once (BuildSoa), same bits
       const double kzd = zdot * k[j];   // ż' k
       const double uh = a1[j] * C * c, ah = a2[j] * C * s;
       const double uw = a1[j] * S * s, aw = -(a2[j] * S * c);
@@ -153,12 +219,12 @@ constexpr double kNegligibleExponent = 37.5;
   }
 }
 
-using PhasesFn = double (*)(const AirySoa&, double, double, double, double*, double*);
-using DepthFn = void (*)(const AirySoa&, std::size_t, const double*, const double*, double, double,
-                         double*, double*);
-
 double PhasesBaseline(const AirySoa& s, double x, double y, double t, double* c, double* n) {
-  return PhasesBody(s, x, y, t, c, n);
+  return PhasesBody<false>(s, x, y, t, c, n, nullptr);
+}
+double PhasesRateBaseline(const AirySoa& s, double x, double y, double t, double* c, double* n,
+                          double* r) {
+  return PhasesBody<true>(s, x, y, t, c, n, r);
 }
 void DepthBaseline(const AirySoa& s, std::size_t m, const double* c, const double* n, double ze,
                    double zeta, double* w, double* o) {
@@ -184,7 +250,11 @@ void DepthRateBaseline(const AirySoa& s, std::size_t m, const double* c, const d
 }
 [[gnu::target("avx2")]] double PhasesAvx2(const AirySoa& s, double x, double y, double t, double* c,
                                           double* n) {
-  return PhasesBody(s, x, y, t, c, n);
+  return PhasesBody<false>(s, x, y, t, c, n, nullptr);
+}
+[[gnu::target("avx2")]] double PhasesRateAvx2(const AirySoa& s, double x, double y, double t,
+                                              double* c, double* n, double* r) {
+  return PhasesBody<true>(s, x, y, t, c, n, r);
 }
 [[gnu::target("avx2")]] void DepthAvx2(const AirySoa& s, std::size_t m, const double* c,
                                        const double* n, double ze, double zeta, double* w, double* o) {
@@ -192,7 +262,11 @@ void DepthRateBaseline(const AirySoa& s, std::size_t m, const double* c, const d
 }
 [[gnu::target("avx512f")]] double PhasesAvx512(const AirySoa& s, double x, double y, double t,
                                                double* c, double* n) {
-  return PhasesBody(s, x, y, t, c, n);
+  return PhasesBody<false>(s, x, y, t, c, n, nullptr);
+}
+[[gnu::target("avx512f")]] double PhasesRateAvx512(const AirySoa& s, double x, double y, double t,
+                                                   double* c, double* n, double* r) {
+  return PhasesBody<true>(s, x, y, t, c, n, r);
 }
 [[gnu::target("avx512f")]] void DepthAvx512(const AirySoa& s, std::size_t m, const double* c,
                                             const double* n, double ze, double zeta, double* w,
@@ -281,6 +355,21 @@ void AiryDepthSums(const AirySoa& soa, std::size_t m, const double* cos_th, cons
   }
 #endif
   DepthBaseline(soa, m, cos_th, sin_th, ze, zeta, scratch, out);
+}
+
+double AiryPhasesElevationAndRate(const AirySoa& soa, double x, double y, double t, double* cos_out,
+                                  double* sin_out, double* rate_out) {
+#ifdef FPS_HAVE_X86_VARIANTS
+  switch (ActiveVectorIsa()) {
+    case VectorIsa::kAvx512:
+      return PhasesRateAvx512(soa, x, y, t, cos_out, sin_out, rate_out);
+    case VectorIsa::kAvx2:
+      return PhasesRateAvx2(soa, x, y, t, cos_out, sin_out, rate_out);
+    case VectorIsa::kBaseline:
+      break;
+  }
+#endif
+  return PhasesRateBaseline(soa, x, y, t, cos_out, sin_out, rate_out);
 }
 
 double AiryElevationRate(const AirySoa& soa, const double* sin_th) {

@@ -20,8 +20,12 @@ inline constexpr std::size_t kAiryRateWorkspacePerComponent = 4;
 
 struct AirySoa {
   std::size_t count = 0;  // padded to a multiple of kAiryLanes
-  std::vector<double> kx, ky, omega, phase, amp, a_omega, a_omega2, k, inv_one_minus_e2kh,
-      e_minus_2kh, coth_kh, cos_dir, sin_dir;
+  // The real components (the rest is padding), if they are sorted by nondecreasing k; 0 when that
+  // is not known. The depth loops then skip the e^{-2k(z'+h)} term's division where it is
+  // negligible, same bits (airy_kernels.cc, NegligibleTailFrom).
+  std::size_t sorted_count = 0;
+  std::vector<double> kx, ky, omega, phase, amp, a_omega, a_omega2, a_omega3, k, inv_one_minus_e2kh,
+      e_minus_2kh, coth_kh, cos_dir, sin_dir;  // a_omega3 = a_omega2 * omega (that product, rounded)
 };
 
 enum class VectorIsa { kBaseline, kAvx2, kAvx512 };
@@ -48,6 +52,13 @@ double AiryPhasesAndElevation(const AirySoa& soa, double x, double y, double t, 
 // 4 m doubles.
 void AiryDepthSums(const AirySoa& soa, std::size_t m, const double* cos_th, const double* sin_th,
                    double ze, double zeta, double* scratch, double out[6]);
+
+// AiryPhasesAndElevation and AiryElevationRate in one call: the same cos/sin, the same returned
+// elevation and *rate_out = AiryElevationRate(soa, sin_out), bit for bit (the same lane partials in
+// the same order, on the variant's vector width, one call and dispatch instead of two).
+// AiryWaves::SampleAt's first pass.
+double AiryPhasesElevationAndRate(const AirySoa& soa, double x, double y, double t, double* cos_out,
+                                  double* sin_out, double* rate_out);
 
 // Σ_j a_j ω_j sin θ_j over all soa.count components (the unscaled ∂η/∂t, since θ = ... - ω t),
 // kept in kAiryLanes partial sums added in a fixed order.

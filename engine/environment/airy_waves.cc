@@ -113,12 +113,18 @@ void AiryWaves::BuildSoa() {
   fill(soa_.amp, [](const AiryComponent& c) { return c.amplitude_m; }, 0.0);
   fill(soa_.a_omega, [](const AiryComponent& c) { return c.a_omega; }, 0.0);
   fill(soa_.a_omega2, [](const AiryComponent& c) { return c.a_omega2; }, 0.0);
+  // a ω³ for AiryDepthRateSums: the product it formed per component and point, formed once here.
+  fill(soa_.a_omega3, [](const AiryComponent& c) { return c.a_omega2 * c.omega_rad_s; }, 0.0);
   fill(soa_.k, [](const AiryComponent& c) { return c.k_rad_m; }, 0.0);
   fill(soa_.inv_one_minus_e2kh, [](const AiryComponent& c) { return c.inv_one_minus_e2kh; }, 1.0);
   fill(soa_.e_minus_2kh, [](const AiryComponent& c) { return c.e_minus_2kh; }, 0.0);
   fill(soa_.coth_kh, [](const AiryComponent& c) { return c.coth_kh; }, 1.0);
   fill(soa_.cos_dir, [](const AiryComponent& c) { return c.cos_dir; }, 1.0);
   fill(soa_.sin_dir, [](const AiryComponent& c) { return c.sin_dir; }, 0.0);
+  // The constructor sorted the components by k; checked, since the depth loops' split relies on it.
+  const bool sorted = std::is_sorted(components_.begin(), components_.end(),
+                                     [](const AiryComponent& a, const AiryComponent& b) { return a.k_rad_m < b.k_rad_m; });
+  soa_.sorted_count = sorted ? n : 0;
 }
 
 void AiryWaves::ComputeCutDepths() {
@@ -377,8 +383,8 @@ WaveSample AiryWaves::SampleAt(const Vec3& p, double t_s, double scale, double s
              "rate workspace " << storage.size() << " < " << kRateWorkspacePerComponent * m);
   double* cs = storage.data();
   double* sn = cs + m;
-  const double eta0 = AiryPhasesAndElevation(soa_, p.x(), p.y(), t_s, cs, sn);  // unscaled
-  const double eta0_dot = AiryElevationRate(soa_, sn);
+  double eta0_dot = 0.0;  // unscaled, as eta0: one pass for both sums (same bits as two)
+  const double eta0 = AiryPhasesElevationAndRate(soa_, p.x(), p.y(), t_s, cs, sn, &eta0_dot);
   const double eta = scale * eta0;
   const double eta_dot = scale_rate * eta0 + scale * eta0_dot;
   out.eta_m = eta;
