@@ -6,6 +6,7 @@
 
 #include "engine/core/error.h"
 #include "engine/core/ramp.h"
+#include "engine/coupling/stc_seabed_stale.h"
 #include "engine/hull/rigid_body.h"
 
 namespace fps::engine {
@@ -108,6 +109,7 @@ StrongCoupling::StrongCoupling(std::vector<LineSolver*> lines, std::vector<Vec3>
   FPS_DEMAND(options_.seabed_tangent_refresh >= 0.0, "seabed tangent refresh " << options_.seabed_tangent_refresh);
   seabed_kt_.resize(n);
   seabed_kt_nonzero_.resize(n);
+  seabed_kt_end_.assign(n, 0);
   node_mass_.resize(n);
   refreshed_.assign(n, 0);
   line_factored_.assign(n, 0);
@@ -565,6 +567,26 @@ StrongCoupling::NestedLine StrongCoupling::RefineLine(int i, const NewmarkIterat
     }
     return sq;
   };
+  // Every line of every Refine comes here (63 × 1582 in 15 s of the case study) and most pass: first
+  // max |r_i| alone, in four independent lanes (no add chain, no stores); only a line above the
+  // tolerance takes the pass above (RefineLine's own instructions 308 -> 198 M there, docs §30). The
+  // same verdict: a finite max is the same value in any order, and with a NaN in r_i both ways
+  // return unchanged (the pass above by its non-finite ‖r_i‖₂).
+  {
+    double m4[4] = {0.0, 0.0, 0.0, 0.0};
+    int j = 0;
+    for (; j + 4 <= n; j += 4)
+      for (int l = 0; l < 4; ++l) {
+        const double r = std::abs(in[j + l] + caf * f[j + l] + af * gn[j + l]);
+        m4[l] = r > m4[l] ? r : m4[l];
+      }
+    for (; j < n; ++j) {
+      const double r = std::abs(in[j] + caf * f[j] + af * gn[j]);
+      m4[0] = r > m4[0] ? r : m4[0];
+    }
+    const double m = std::max(std::max(m4[0], m4[1]), std::max(m4[2], m4[3]));
+    if (!(m > tolerance_N)) return out;
+  }
   double l2_prev = std::sqrt(negated_residual());
   if (!(rmax > tolerance_N) || !std::isfinite(l2_prev)) return out;  // passes (a NaN: Step's test)
   // Global solver: the line's block LDLᵀ of the last tangent, now (the same bits as the condensed
@@ -723,36 +745,39 @@ bool StrongCoupling::SeabedTangentStale(int i, const double* d, const double* v,
                                         bool store) {
   // Per unknown node u (line node j = u + 1, at d[3u..3u+3), v[3u..3u+3)): K_sb = the seabed
   // contact's weighted 3×3 tangent there (zero off the seabed or where the normal force is zero),
-  // exactly as LineSolver adds it to the node's diagonal block.
+  // exactly as LineSolver adds it to the node's diagonal block. The test itself: SeabedBlocksStale
+  // (stc_seabed_stale.h: why it is written that way, docs §30).
   const LineSolver& L = *lines_[i];
   const SeabedModel& sb = L.model().seabed;
-  std::vector<Mat3>& kt = seabed_kt_[i];
-  std::vector<std::uint8_t>& nonzero = seabed_kt_nonzero_[i];
-  const int nu = static_cast<int>(kt.size());
+  const int nu = static_cast<int>(seabed_kt_[i].size());
   if (!sb.enabled) return false;
-  const double eta = options_.seabed_tangent_refresh;
-  bool stale = false;
+  Mat3* const kt = seabed_kt_[i].data();
+  std::uint8_t* const nonzero = seabed_kt_nonzero_[i].data();
+  const double* const contact = L.model().node_contact_m2.data();
+  auto band = [&L](int j) { return L.seabed_band_m(j); };
+  if (!store)
+    return SeabedBlocksStale(sb, contact, band, nu, d, v, w, options_.seabed_tangent_refresh, node_mass_[i].data(), kt,
+                             nonzero, seabed_kt_end_[i]);
+  int end = 0;  // 1 + the last node with a block (SeabedBlocksStale's precondition)
   Vec3 g;
   Mat3 K;
-  for (int u = 0; u < nu && !stale; ++u) {
-    // Off the seabed now (K = 0) and without a block in the factorisation: |K - kt| = 0, not stale
-    // (most nodes: skipped without forming K; the same answer as forming it).
-    if (!store && !nonzero[u] && !(d[3 * u + 2] < sb.z_m)) continue;
+  for (int u = 0; u < nu; ++u) {
+    if (!(d[3 * u + 2] < sb.z_m)) {  // off the seabed: K = 0
+      kt[u].setZero();
+      nonzero[u] = 0;
+      continue;
+    }
     const int j = u + 1;
-    const Eigen::Map<const Vec3> x(d + 3 * u), vel(v + 3 * u);
     K.setZero();
-    if (x.z() < sb.z_m) {
-      g.setZero();
-      EvaluateSeabedNode(sb, L.model().node_contact_m2[j], x, vel, &g, &w, &K, L.seabed_band_m(j));
-    }
-    if (store) {
-      kt[u] = K;
-      nonzero[u] = !K.isZero(0.0);
-    } else {
-      stale = (K - kt[u]).cwiseAbs().maxCoeff() > eta * w.mass * node_mass_[i][u];
-    }
+    g.setZero();
+    EvaluateSeabedNode(sb, contact[j], Eigen::Map<const Vec3>(d + 3 * u), Eigen::Map<const Vec3>(v + 3 * u), &g, &w,
+                       &K, band(j));
+    kt[u] = K;
+    nonzero[u] = !K.isZero(0.0);
+    if (nonzero[u]) end = u + 1;
   }
-  return stale;
+  seabed_kt_end_[i] = end;
+  return false;
 }
 
 void StrongCoupling::Solve(double* rhs) {

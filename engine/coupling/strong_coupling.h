@@ -328,6 +328,7 @@ class StrongCoupling final : public NewmarkSystem {
   // the last Evaluate refreshed its tangent.
   std::vector<std::vector<Mat3>> seabed_kt_;
   std::vector<std::vector<std::uint8_t>> seabed_kt_nonzero_;  // seabed_kt_[i][u] != 0
+  std::vector<int> seabed_kt_end_;  // per line: 1 + the last u with seabed_kt_nonzero_ (0: none)
   std::vector<std::vector<double>> node_mass_;
   TangentWeights w_last_;
   bool have_w_last_ = false;

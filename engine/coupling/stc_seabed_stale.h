@@ -1,0 +1,79 @@
+#pragma once
+// StrongCoupling's seabed refresh test over one truss line (StcOptions::seabed_tangent_refresh,
+// strong_coupling.h), on its own so that a test can hold it against the plain form.
+//
+// Unknown node u = 0 .. nu-1 is line node j = u + 1, at d[3u..3u+3), v[3u..3u+3). K_u = the seabed
+// contact's weighted 3×3 tangent there now (EvaluateSeabedNode with contact[j], band(j) and the
+// weights w; zero off the seabed), kt[u] the one in the line's factorisation. The line is stale when
+//   max_ab |K_u − kt[u]|_ab > (eta w.mass) mass[u]   for some u.
+// Given: nonzero[u] = (kt[u] != 0), and kt[u] = 0 for every u >= end (the store keeps end = 1 + the
+// last nonzero u).
+//
+// Why this form (session 21, docs/performance.md §30): the plain loop, node by node through the
+// per-line vectors with Eigen's (K − kt).cwiseAbs().maxCoeff(), took 14 instructions for each of a
+// line's ~92 nodes only to skip the ~75 suspended ones, and ~170 for each grounded one besides
+// EvaluateSeabedNode: 5.0 % of all instructions of a 15 s StC-condensed case study (WkC has no such
+// work). Here the nodes [0, end) that may hold a block are judged one by one, and the suspended
+// nodes [end, nu), which can be stale only when below the seabed now, are scanned four z tests to a
+// branch. The verdict is the same: "some entry over the limit" is "the max over the limit" for
+// finite values in any order, the limit is the same product, and the order the nodes are visited in
+// cannot change an "exists". (A NaN entry of K is not judged stale here, while the max form's
+// answer depended on its position; the line's own evaluation reports the NaN residual anyway.)
+#include <cmath>
+#include <cstdint>
+
+#include "engine/core/types.h"
+#include "engine/line/line_model.h"
+#include "engine/line/truss_element.h"
+
+namespace fps::engine {
+
+// band(j): the touchdown smoothing band of line node j (LineSolver::seabed_band_m).
+// Inlined into its caller: as a function of its own it cost 15 % more instructions (1.09 G against
+// 0.95 G over the 15 s case study, docs §30).
+template <class Band>
+[[gnu::always_inline]] inline bool SeabedBlocksStale(const SeabedModel& sb, const double* contact, Band&& band, int nu,
+                                                     const double* d, const double* v, const TangentWeights& w,
+                                                     double eta, const double* mass, const Mat3* kt,
+                                                     const std::uint8_t* nonzero, int end) {
+  if (!sb.enabled) return false;
+  const double z_b = sb.z_m;
+  const double eta_wm = eta * w.mass;
+  Vec3 g;
+  Mat3 K;
+  auto node_stale = [&](int u, bool below) {
+    const double limit = eta_wm * mass[u];
+    const double* const b = kt[u].data();
+    bool over = false;
+    if (!below) {  // K = 0: |0 − kt| = |kt|
+      for (int k = 0; k < 9; ++k) over |= std::abs(b[k]) > limit;
+      return over;
+    }
+    const int j = u + 1;
+    K.setZero();
+    g.setZero();
+    EvaluateSeabedNode(sb, contact[j], Eigen::Map<const Vec3>(d + 3 * u), Eigen::Map<const Vec3>(v + 3 * u), &g, &w,
+                       &K, band(j));
+    const double* const a = K.data();
+    for (int k = 0; k < 9; ++k) over |= std::abs(a[k] - b[k]) > limit;
+    return over;
+  };
+  for (int u = 0; u < end; ++u) {
+    const bool below = d[3 * u + 2] < z_b;
+    // Off the seabed now and without a block: |K − kt| = 0, not stale (no K formed).
+    if (!below && !nonzero[u]) continue;
+    if (node_stale(u, below)) return true;
+  }
+  int u = end;
+  for (; u + 4 <= nu; u += 4) {
+    const double* const z = d + 3 * u + 2;
+    if (!((z[0] < z_b) | (z[3] < z_b) | (z[6] < z_b) | (z[9] < z_b))) continue;
+    for (int k = u; k < u + 4; ++k)
+      if (d[3 * k + 2] < z_b && node_stale(k, true)) return true;
+  }
+  for (; u < nu; ++u)
+    if (d[3 * u + 2] < z_b && node_stale(u, true)) return true;
+  return false;
+}
+
+}  // namespace fps::engine
