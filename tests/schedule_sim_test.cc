@@ -322,7 +322,11 @@ Recorded RunRecorded(engine::FloatingSystem* sys, TaskRecorder* rec, int steps) 
 //  (a) on EMPTY bodies (MeasureDispatchOverhead, independent of the run). Real bodies leave the
 //      runner's code and data cold, so this underestimates the per-task cost (~30 ns vs ~70–130 ns
 //      per graph task in situ, ~0.6 vs ~0.4–1 µs per phase): measured −0.05 … −0.40 % over three runs
-//      on this loaded machine. kEmptyBodyTolerance = 1 %, 2.5× the worst.
+//      on this loaded machine. kEmptyBodyTolerance = 1 %, 2.5× the worst. The bias is a cost per
+//      task, so it grows as the kernels get faster: after session 21's kernel work StC's graph
+//      steps (≈ 0.35 ms) reached −1.02 % with the machine to themselves. The lower bound therefore
+//      adds what the empty bodies miss by this run's own in-situ measurement (b); (a) still checks
+//      that the independent estimate is a lower bound within that, and never overshoots by 1 %.
 //  (b) IN SITU from the run's FIRST half (OverheadFromRecording: lead, tail and the gaps between
 //      tasks), predicting the SECOND half; left are the medians' bias over StC's mixed phases and
 //      the recorder's bookkeeping outside the recorded intervals: measured −0.00 … −0.16 %.
@@ -389,7 +393,13 @@ TEST(ScheduleSim, OneThreadSimulationMatchesMeasuredStepTime) {
                   engine::CouplingName(kind), rc.name, measured * per, 100 * rel_a, 1e9 * empty.per_phase_s,
                   1e9 * empty.per_index_s, 100 * rel_b, 1e9 * in_situ.per_phase_s, 1e9 * in_situ.per_index_s,
                   sim_a * per, sim_b * per, 100 * serial / measured);
-      EXPECT_LT(std::abs(rel_a), kEmptyBodyTolerance) << engine::CouplingName(kind) << " " << rc.name;
+      // (a) from below by at most the tolerance plus what the empty bodies miss, as this run's own
+      // in-situ overhead shows it ((sim_b − sim_a) / measured: at one thread the makespan is the sum
+      // of costs and overheads); from above by the tolerance: empty bodies never cost MORE than real
+      // ones, so the prediction must not overshoot.
+      const double missed = std::max(0.0, (sim_b - sim_a) / measured);
+      EXPECT_GT(rel_a, -kEmptyBodyTolerance - missed) << engine::CouplingName(kind) << " " << rc.name;
+      EXPECT_LT(rel_a, kEmptyBodyTolerance) << engine::CouplingName(kind) << " " << rc.name;
       EXPECT_LT(std::abs(rel_b), kInSituTolerance) << engine::CouplingName(kind) << " " << rc.name;
       if (kind == engine::CouplingKind::kStcCondensed) {
         // Losing the serial parts would move the prediction by more than the tolerance (4–8 % of
