@@ -105,7 +105,8 @@ class WeakCoupling {
   const std::vector<int>& substeps() const { return substeps_; }
   const std::vector<StepResult>& line_results() const { return results_; }
   bool is_frame(int i) const { return !frames_.empty() && frames_[i] != nullptr; }
-  // The hull loads (without the lines) at the last RK4 stage evaluation at t_{n+1}-ish (diagnostic).
+  // The hull loads (without the lines) at the last RK4 stage evaluation, at t_{n+1} (pipelined: at
+  // t_{n+2}, the step ahead) (diagnostic).
   const HullLoads& last_hull_loads() const { return last_loads_; }
 
  private:
