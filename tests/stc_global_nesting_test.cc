@@ -7,7 +7,6 @@
 // nesting on (two solvers of one system), the same bits on 1 and 2 threads, no allocation; and the
 // global solver's LDLᵀ factor against its LLᵀ on the same run.
 #include <algorithm>
-#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -20,6 +19,7 @@
 #include "tasks/graph/graph_runner.h"
 #include "tests/support/allocation_counter.h"
 #include "tests/support/moored_hull_case.h"
+#include "tests/support/compare.h"
 
 namespace fps::engine {
 namespace {
@@ -186,10 +186,7 @@ TEST(StcGlobalNesting, SameBitsForAnyThreadCount) {
     tasks::GraphRunner graph(static_cast<int>(sc.lines.size()), threads);
     const GlobalRun r = March(sc, &graph, kShort);
     ASSERT_EQ(r.state.size(), ref.state.size());
-    int differing = 0;
-    for (std::size_t k = 0; k < r.state.size(); ++k)
-      differing += std::bit_cast<std::uint64_t>(r.state[k]) != std::bit_cast<std::uint64_t>(ref.state[k]);
-    EXPECT_EQ(differing, 0) << threads << " threads";
+    EXPECT_EQ(test::DifferingDoubles(r.state, ref.state), 0) << threads << " threads";
     EXPECT_EQ(r.iterations, ref.iterations) << threads << " threads";
     EXPECT_EQ(r.nested_corrections, ref.nested_corrections) << threads << " threads";
   }

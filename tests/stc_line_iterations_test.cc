@@ -6,7 +6,6 @@
 // same solution as without nesting, within the Newton tolerance, in fewer whole-system iterations;
 // it is deterministic over thread counts and allocates nothing in the time loop.
 #include <algorithm>
-#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -19,6 +18,7 @@
 #include "tasks/graph/graph_runner.h"
 #include "tests/support/allocation_counter.h"
 #include "tests/support/moored_hull_case.h"
+#include "tests/support/compare.h"
 
 namespace fps::engine {
 namespace {
@@ -136,10 +136,7 @@ TEST(StcLineIterations, SameBitsForAnyThreadCount) {
     tasks::GraphRunner graph(static_cast<int>(sc.lines.size()), threads);
     const Series r = March(sc, &graph, kShort);
     ASSERT_EQ(r.state.size(), ref.state.size());
-    int differing = 0;
-    for (std::size_t k = 0; k < r.state.size(); ++k)
-      differing += std::bit_cast<std::uint64_t>(r.state[k]) != std::bit_cast<std::uint64_t>(ref.state[k]);
-    EXPECT_EQ(differing, 0) << threads << " threads";
+    EXPECT_EQ(test::DifferingDoubles(r.state, ref.state), 0) << threads << " threads";
     EXPECT_EQ(r.iterations, ref.iterations) << threads << " threads";
     EXPECT_EQ(r.nested_corrections, ref.nested_corrections) << threads << " threads";
   }

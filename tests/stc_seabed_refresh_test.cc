@@ -5,7 +5,6 @@
 // the Newton tolerance, in fewer iterations; it is deterministic over thread counts and allocates
 // nothing in the time loop.
 #include <algorithm>
-#include <bit>
 #include <cmath>
 #include <cstdio>
 #include <vector>
@@ -17,6 +16,7 @@
 #include "tasks/graph/graph_runner.h"
 #include "tests/support/allocation_counter.h"
 #include "tests/support/moored_hull_case.h"
+#include "tests/support/compare.h"
 
 namespace fps::engine {
 namespace {
@@ -109,10 +109,7 @@ TEST(StcSeabedRefresh, SameBitsForAnyThreadCount) {
     tasks::GraphRunner graph(static_cast<int>(sc.lines.size()), threads);
     const Series r = March(sc, &graph, kShort);
     ASSERT_EQ(r.state.size(), ref.state.size());
-    int differing = 0;
-    for (std::size_t k = 0; k < r.state.size(); ++k)
-      differing += std::bit_cast<std::uint64_t>(r.state[k]) != std::bit_cast<std::uint64_t>(ref.state[k]);
-    EXPECT_EQ(differing, 0) << threads << " threads";
+    EXPECT_EQ(test::DifferingDoubles(r.state, ref.state), 0) << threads << " threads";
     EXPECT_EQ(r.iterations, ref.iterations) << threads << " threads";
     EXPECT_EQ(r.refreshes, ref.refreshes) << threads << " threads";
   }

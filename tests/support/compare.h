@@ -21,6 +21,12 @@ int DifferingDoubles(const M& a, const M& b) {
   for (int k = 0; k < a.size(); ++k) n += SameBits(a(k), b(k)) ? 0 : 1;
   return n;
 }
+// ... of two vectors of one size.
+inline int DifferingDoubles(const std::vector<double>& a, const std::vector<double>& b) {
+  int n = 0;
+  for (std::size_t k = 0; k < a.size(); ++k) n += SameBits(a[k], b[k]) ? 0 : 1;
+  return n;
+}
 inline int DifferingDoubles(const engine::HullLoads& a, const engine::HullLoads& b) {
   return DifferingDoubles(a.force, b.force) + DifferingDoubles(a.moment, b.moment) +
          DifferingDoubles(a.added_mass, b.added_mass);
