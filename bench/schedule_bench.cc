@@ -272,7 +272,8 @@ tasks::StepProfile HullOverlappedWhatIf(const tasks::StepProfile& typical, int l
 }
 
 // The system of BM_SchedulePredict: 0 the taut spread, 1 the case study's model of n lines, 2 the
-// same with the pipelined weak coupling (one phase a step, the hull's RK4 in line 0's task).
+// same with the pipelined weak coupling (one phase a step of n + 1 tasks: the hull's RK4 in task 0,
+// its members' chunks as the runner's nested phase, §33).
 engine::Scenario PredictScenario(int n, engine::CouplingKind kind, int system) {
   if (system == 0) return bench::TautSpreadScenario(n, kind);
   const char* d = std::getenv("FPS_CASE_STUDY_DIR");
@@ -303,23 +304,26 @@ void BM_SchedulePredict(benchmark::State& state) {
     return;
   }
   constexpr int kWarm = 20, kSteps = 40, kMaxCores = 128;
+  const int ri = engine::FloatingSystem::RunnerIndices(scenario);  // n, or n + 1 (the pipelined hull's task)
   for (auto _ : state) {
     // oneTBB applies the SMALLEST max_allowed_parallelism of all live global_control objects, so
     // every runner below lives in its own scope: a 1-thread runner alive would cap the 2-thread ones.
-    std::vector<tasks::StepProfile> prof;
+    std::vector<tasks::StepProfile> prof, help_prof;
     std::vector<double> wall1;
     bool hull_phases = false;  // the case study's Morison members run as phases of their own
     tasks::DispatchOverhead graph_in_situ, static_in_situ, graph_empty;
     {
       // The recorded run at one thread, one task per line (GraphRunner).
-      tasks::GraphRunner graph1(n, 1);
-      tasks::TaskRecorder rec(&graph1, n, 4096);
+      tasks::GraphRunner graph1(ri, 1);
+      tasks::TaskRecorder rec(&graph1, ri, 4096);
       engine::FloatingSystem sys(scenario, &rec);
       sys.StartDynamics();
       for (int k = 0; k < kWarm; ++k) sys.Step(kDt);
       const std::int64_t first_phase = rec.phases_started();
       wall1 = RecordSteps(&sys, &rec, kSteps);
       prof = tasks::RecordedStepProfiles(rec);
+      // The pipelined system: the hull's task with its nested phases as the chain (§33).
+      if (system == 2) help_prof = tasks::RecordedHelpFirstProfiles(rec);
       hull_phases = sys.hull_build().members != nullptr && kind == engine::CouplingKind::kWkc && system != 2;
       graph_in_situ = tasks::OverheadFromRecording(rec, first_phase, rec.phases_started());
       // For the record: the same fit on empty bodies (it misses the cold-cache part).
@@ -328,8 +332,8 @@ void BM_SchedulePredict(benchmark::State& state) {
     {
       // The same work on the static runner (one group per phase at one thread): its gaps between
       // tasks are the per-index part alone, so the graph's extra per-task cost is the difference.
-      tasks::PartitionedRunner static1(n, 1, tasks::PartitionOptions{tasks::Strategy::kStaticBlocks});
-      tasks::TaskRecorder rs(&static1, n, 4096);
+      tasks::PartitionedRunner static1(ri, 1, tasks::PartitionOptions{tasks::Strategy::kStaticBlocks});
+      tasks::TaskRecorder rs(&static1, ri, 4096);
       engine::FloatingSystem ss(scenario, &rs);
       ss.StartDynamics();
       for (int k = 0; k < kWarm; ++k) ss.Step(kDt);
@@ -342,8 +346,8 @@ void BM_SchedulePredict(benchmark::State& state) {
     std::vector<double> wall2;
     {
       // The same system at two threads (per-index graph), for the record.
-      tasks::GraphRunner graph2(n, 2);
-      tasks::TaskRecorder rec2(&graph2, n, 4096);
+      tasks::GraphRunner graph2(ri, 2);
+      tasks::TaskRecorder rec2(&graph2, ri, 4096);
       engine::FloatingSystem sys2(scenario, &rec2);
       sys2.StartDynamics();
       for (int k = 0; k < kWarm; ++k) sys2.Step(kDt);
@@ -413,6 +417,10 @@ void BM_SchedulePredict(benchmark::State& state) {
       bool hull_overlapped = false;  // what-if (case study): the hull's strips inside the line phase
       bool pipelined = false;        // what-if (case study): the hull's chain concurrent with the lines
       bool pipelined_lpt = false;    // ... with the line tasks spawned heaviest first
+      // The pipelined system as built (§33): SimulateHelpFirstStep of the recorded hull task and its
+      // nested phases (help_first), or the chain-first ideal of SimulateOverlappedStep on the same
+      // recording (what-if); both optionally with the line tasks spawned heaviest first (what-if).
+      bool help_first = false, nested_chain_first = false;
     };
     std::vector<Variant> variants = {{"per_index", tasks::Strategy::kPerIndex, 1},
                                      {"static_blocks", tasks::Strategy::kStaticBlocks, 1},
@@ -424,6 +432,34 @@ void BM_SchedulePredict(benchmark::State& state) {
       variants.push_back({"per_index_whatif_pipelined", tasks::Strategy::kPerIndex, 1, false, true});
       variants.push_back({"lpt_order_whatif_pipelined", tasks::Strategy::kPerIndex, 1, false, true, true});
     }
+    const tasks::StepProfile typical_help = tasks::TypicalStep(help_prof);
+    // The chains the pipelined rows simulate, stage by stage (the what-if's from the classic step's
+    // hull phases, the as-built one from the hull task's nested phases): chain_<file>.csv.
+    auto write_chain = [&](const tasks::OverlappedStep& ch, const char* source) {
+      const std::string cpath = dir + "/chain_" + CouplingLabel(kind) + "_" + std::to_string(n) + "_" + source + ".csv";
+      if (std::FILE* fc = std::fopen(cpath.c_str(), "w")) {
+        std::fprintf(fc, "stage,serial_before_us,chunks,chunks_sum_us,chunks_max_us\n");
+        for (std::size_t k = 0; k < ch.chain.size(); ++k) {
+          const auto& c = ch.chain[k].cost_s;
+          double sum = 0.0, mx = 0.0;
+          for (double x : c) sum += x, mx = std::max(mx, x);
+          std::fprintf(fc, "%zu,%.3f,%zu,%.3f,%.3f\n", k, 1e6 * ch.chain[k].serial_before_s, c.size(), 1e6 * sum, 1e6 * mx);
+        }
+        double lines = 0.0, mx = 0.0;
+        for (double x : ch.tasks_s) lines += x, mx = std::max(mx, x);
+        std::fprintf(fc, "tail,%.3f,%zu,%.3f,%.3f\n", 1e6 * ch.chain_tail_s, ch.tasks_s.size(), 1e6 * lines, 1e6 * mx);
+        std::fprintf(fc, "serial_after,%.3f,0,0,0\n", 1e6 * ch.serial_after_s);
+        std::fclose(fc);
+      }
+    };
+    if (hull_phases) write_chain(tasks::OverlapChain(typical, n), "whatif");
+    if (!typical_help.phases.empty()) write_chain(tasks::OverlapChain(typical_help, n), "help_first");
+    if (!typical_help.phases.empty()) {
+      variants.push_back({"pipelined_help_first", tasks::Strategy::kPerIndex, 1, false, true, false, true});
+      variants.push_back({"lpt_order_pipelined_help_first", tasks::Strategy::kPerIndex, 1, false, true, true, true});
+      variants.push_back(
+          {"lpt_order_whatif_pipelined_chain_first", tasks::Strategy::kPerIndex, 1, false, true, true, false, true});
+    }
     for (const Variant& v : variants) {
       // optimistic split: a free interface solve
       const tasks::StepProfile p = v.hull_overlapped ? HullOverlappedWhatIf(typical, n)
@@ -431,11 +467,15 @@ void BM_SchedulePredict(benchmark::State& state) {
                                                    : typical;
       // The pipelined what-if (SimulateOverlappedStep): the recorded hull phases, their serial parts
       // and the RK4's last serial work as one chain running with the line phase's tasks.
-      tasks::OverlappedStep overlapped = v.pipelined ? tasks::OverlapChain(typical, n) : tasks::OverlappedStep{};
+      const bool nested = v.help_first || v.nested_chain_first;
+      tasks::OverlappedStep overlapped = nested        ? tasks::OverlapChain(typical_help, n)
+                                         : v.pipelined ? tasks::OverlapChain(typical, n)
+                                                       : tasks::OverlappedStep{};
       // LPT order (the list-scheduling form of LPT): the line tasks spawned in decreasing order of
       // their cost in this typical step (what the runtime's LPT would take from the last K steps).
       if (v.pipelined_lpt) std::sort(overlapped.tasks_s.begin(), overlapped.tasks_s.end(), std::greater<double>());
       auto simulate = [&](const tasks::SimConfig& cfg) {
+        if (v.help_first) return tasks::SimulateHelpFirstStep(overlapped, cfg);
         return v.pipelined ? tasks::SimulateOverlappedStep(overlapped, cfg) : tasks::SimulateStep(p, cfg);
       };
       double sp8 = 0, sp32 = 0, sp128 = 0, sim2 = 0, serial_fraction = 0, max_speedup = 0;

@@ -455,5 +455,78 @@ TEST(RadiationMemory, DecoupledAndDenseSumsAreTheConvolution) {
   EXPECT_TRUE(RadiationMemory(ComputeRetardationKernel(t, 0.01), t.added_mass_infinite, Vec3::Zero()).decoupled());
 }
 
+// AcceptStep in parts (HullLoadModel::BeginAccept, the pipelined coupling's concurrent accept):
+// BeginAccept, the blocks in any order (here backwards), EndAccept give exactly AcceptStep's memory,
+// for a decoupled and a coupled kernel longer than the blocks, over a start, whole steps and a
+// sub-step; and the blocked sums are still the convolution (against the sum written out in long
+// double, to the round-off of ~50 terms relative to the sum of magnitudes).
+TEST(RadiationMemory, AcceptInPartsIsAcceptStepAndTheConvolution) {
+  constexpr double kRoundOff = 1e-14;
+  const double dt = 0.1;
+  const int n_last = 53;  // 8 blocks of 6-7 lags
+  for (bool coupled : {false, true}) {
+    RetardationKernel k;
+    k.dt_s = dt;
+    for (int n = 0; n <= n_last; ++n) {
+      Mat6 m = Mat6::Zero();
+      for (int i = 0; i < 6; ++i)
+        for (int j = 0; j < 6; ++j)
+          if (i % 2 == j % 2 || coupled) m(i, j) = std::cos(0.4 + 1.1 * i - 0.6 * j + 0.21 * n) / (1.0 + 0.3 * n);
+      k.k.push_back(m);
+    }
+    RadiationMemory whole(k, Mat6::Zero(), Vec3::Zero()), parts(k, Mat6::Zero(), Vec3::Zero());
+    std::vector<Vec6> h;
+    RigidBodyState s;
+    const Vec6 u0 = (Vec6() << 0.3, -0.2, 0.1, 0.04, -0.03, 0.02).finished();
+    for (int m = 0; m <= 80; ++m) {
+      Vec6 x;
+      for (int i = 0; i < 6; ++i) x(i) = std::sin(0.17 * m + 0.8 * i) + 0.05 * i;
+      s.velocity = x.head<3>();
+      s.omega = x.tail<3>();
+      whole.AcceptStep(s, m * dt);
+      parts.BeginAccept(s, m * dt);
+      ASSERT_EQ(parts.AcceptParts(), RadiationMemory::kSumBlocks);
+      for (int b = parts.AcceptParts() - 1; b >= 0; --b) parts.AcceptPart(b);
+      parts.EndAccept();
+      h.push_back(x);
+      for (double c : {0.0, 0.5, 1.0}) {
+        const Vec6 a = whole.MemoryLoad(u0, m * dt + c * dt), b = parts.MemoryLoad(u0, m * dt + c * dt);
+        for (int i = 0; i < 6; ++i) ASSERT_EQ(a(i), b(i)) << "coupled " << coupled << " step " << m << " c " << c;
+      }
+      if (m == 40) {  // a sub-step of a cut step: no parts, and nothing changes
+        RigidBodyState t = s;
+        t.velocity *= 3.0;
+        parts.BeginAccept(t, m * dt + 0.5 * dt);
+        EXPECT_EQ(parts.AcceptParts(), 0);
+        parts.EndAccept();
+        whole.AcceptStep(t, m * dt + 0.5 * dt);
+      }
+    }
+    const int last = 80;
+    auto hist = [&](int lag) { return last - lag >= 0 ? h[last - lag] : Vec6::Zero().eval(); };
+    for (double c : {0.0, 0.5, 1.0}) {
+      long double sum[6] = {}, mag[6] = {};
+      for (int i = 0; i < 6; ++i)
+        for (int j = 0; j < 6; ++j) {
+          sum[i] += 0.5L * k.k[0](i, j) * u0(j);
+          mag[i] += 0.5L * std::abs(k.k[0](i, j) * u0(j));
+        }
+      for (int n = 1; n <= n_last; ++n) {
+        const long double w = n == n_last ? 0.5L : 1.0L;
+        for (int i = 0; i < 6; ++i)
+          for (int j = 0; j < 6; ++j) {
+            const long double un = static_cast<long double>(c) * hist(n - 1)(j) + (1.0L - c) * hist(n)(j);
+            sum[i] += w * k.k[n](i, j) * un;
+            mag[i] += w * std::abs(static_cast<long double>(k.k[n](i, j)) * un);
+          }
+      }
+      const Vec6 got = parts.MemoryLoad(u0, last * dt + c * dt);
+      for (int i = 0; i < 6; ++i)
+        EXPECT_NEAR(got(i), static_cast<double>(-dt * sum[i]), kRoundOff * dt * static_cast<double>(mag[i]))
+            << "coupled " << coupled << " c " << c << " i " << i;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace fps::engine

@@ -93,7 +93,7 @@ TEST(WkcPipelined, SameBitsForEveryRunnerAndThreadCount) {
   SerialRunner serial;
   const std::vector<Vec3> a = HullTrack(0.01, true, &serial);
   for (int threads : {1, 2}) {
-    tasks::GraphRunner graph(4, threads);
+    tasks::GraphRunner graph(FloatingSystem::RunnerIndices(FourLegs(0.01, true)), threads);
     const std::vector<Vec3> b = HullTrack(0.01, true, &graph);
     ASSERT_EQ(a.size(), b.size());
     for (std::size_t k = 0; k < a.size(); ++k)

@@ -31,6 +31,12 @@ class ParallelRunner {
   virtual void ForEach(int n, IndexFunctionRef body) = 0;
   // Threads the runner may use (1 for the serial runner).
   virtual int threads() const = 0;
+  // A runner for NESTED phases: its ForEach may be called from inside a body of this runner's
+  // ForEach (by one body at a time), and outside any phase, and then runs its indices on the
+  // calling thread and on the threads of this runner that start their next task meanwhile (or
+  // none: nullptr, and the caller runs such work on a SerialRunner). The pipelined weak coupling's
+  // hull runs its members' chunks on it inside the line phase (docs/performance.md §33).
+  virtual ParallelRunner* Nested() { return nullptr; }
 };
 
 // The reference schedule: index order on the calling thread.

@@ -102,6 +102,12 @@ FloatingSystem::FloatingSystem(const Scenario& sc, ParallelRunner* runner) : sce
   }
 }
 
+int FloatingSystem::RunnerIndices(const Scenario& scenario) {
+  const int lines = std::max(1, static_cast<int>(scenario.lines.size()));
+  const auto& c = scenario.analysis.coupling;
+  return lines + (c.kind == CouplingKind::kWkc && c.pipelined ? 1 : 0);
+}
+
 FloatingSystem::~FloatingSystem() = default;
 
 // mass_kg: balance. With the hull at its REST pose (upright, CG at cg_m: the draft the geometry
@@ -431,10 +437,14 @@ void FloatingSystem::StartDynamics() {
     weak_ = std::make_unique<WeakCoupling>(lines, tops, fairleads_, LineSubsteps(), hull_.model.get(), schedule_,
                                            runner_, frames, rotations);
     if (an.coupling.pipelined) {
-      // The hull's RK4 runs inside line 0's task: its members on a serial runner there (same
-      // chunks, so the same bits), no look-ahead.
-      if (hull_.members != nullptr)
-        hull_.members->SetRunner(&members_serial_, std::max(1, std::min(kHullStripChunks, num_lines())));
+      // The hull's RK4 runs in a task of the line phase: its members as the runner's nested phase
+      // (the chunks served first by the other tasks), or on a serial runner inside that task where
+      // the runner has none; the same chunks, so the same bits; no look-ahead.
+      if (hull_.members != nullptr) {
+        ParallelRunner* nested = runner_->Nested();
+        hull_.members->SetRunner(nested != nullptr ? nested : &members_serial_,
+                                 std::max(1, std::min(kHullStripChunks, num_lines())));
+      }
       weak_->SetPipelined(true);
     } else if (hull_.members != nullptr && num_lines() > 0) {
       // The members' next first RK4 stage inside the line phase (same bits, one hull phase fewer).

@@ -67,6 +67,10 @@ class FloatingSystem {
   FloatingSystem(const Scenario& scenario, ParallelRunner* runner);
   ~FloatingSystem();
 
+  // The indices the runner of a FloatingSystem of this scenario must be built for (GraphRunner's
+  // max_n): one per line (at least 1), and one more for the pipelined weak coupling's hull task.
+  static int RunnerIndices(const Scenario& scenario);
+
   const Scenario& scenario() const { return scenario_; }
   int num_lines() const { return static_cast<int>(solvers_.size()); }
   CouplingKind coupling() const { return scenario_.analysis.coupling.kind; }
@@ -155,7 +159,7 @@ class FloatingSystem {
 
   Scenario scenario_;
   ParallelRunner* runner_;
-  SerialRunner members_serial_;  // the hull members' runner inside a pipelined WkC step's task
+  SerialRunner members_serial_;  // a pipelined WkC hull's members' runner where runner_ has no Nested()
   std::unique_ptr<Ocean> fluid_;
   std::vector<std::unique_ptr<BuiltLine>> built_;
   std::vector<std::unique_ptr<FairleadMotion>> tops_;

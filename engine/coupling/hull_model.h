@@ -25,10 +25,34 @@ class HullModel {
   void AcceptStep(const RigidBodyState& s, double t_s) {
     for (auto& m : models_) m->AcceptStep(s, t_s);
   }
+  // AcceptStep in parts (HullLoadModel::BeginAccept): the models' parts numbered in list order.
+  void BeginAccept(const RigidBodyState& s, double t_s) {
+    for (auto& m : models_) m->BeginAccept(s, t_s);
+  }
+  int AcceptParts() const {
+    int n = 0;
+    for (const auto& m : models_) n += m->AcceptParts();
+    return n;
+  }
+  void AcceptPart(int k) {
+    for (auto& m : models_) {
+      const int parts = m->AcceptParts();
+      if (k < parts) {
+        m->AcceptPart(k);
+        return;
+      }
+      k -= parts;
+    }
+  }
+  void EndAccept() {
+    for (auto& m : models_) m->EndAccept();
+  }
   // Every model's time-only part at t_s, ahead of an Add at t_s (HullLoadModel::Prefetch).
   void Prefetch(double t_s) {
     for (auto& m : models_) m->Prefetch(t_s);
   }
+  // Model k's alone: different models' Prefetch may run concurrently (each touches only its own memo).
+  void PrefetchModel(int k, double t_s) { models_[k]->Prefetch(t_s); }
   const RigidBodyProperties& properties() const { return props_; }
   RigidBodyProperties& mutable_properties() { return props_; }
 

@@ -265,19 +265,41 @@ WkcStepReport WeakCoupling::StepPipelined(double dt) {
   RigidBodyState s2;
   const auto t1 = Clock::now();
   timings_.hull += Seconds(t0, t1);
-  // One phase: line 0's task first accepts s_{n+1} into the hull models with memory and integrates
-  // the hull over [t_{n+1}, t_{n+2}] with the extrapolated line loads (StageLoads reads line_force_,
-  // line_moment_, prev_*: no task writes them; it writes last_loads_, which no task reads); every
-  // task then advances its line as Step's phase does.
+  // One phase of n + 1 tasks: task 0 accepts s_{n+1} into the hull models with memory and
+  // integrates the hull over [t_{n+1}, t_{n+2}] with the extrapolated line loads (StageLoads reads
+  // line_force_, line_moment_, prev_*: no task writes them; it writes last_loads_, which no task
+  // reads); task i >= 1 advances line i - 1 as Step's phase does. The hull's task is spawned first
+  // and its members' chunks run as the runner's nested phase where it has one (FloatingSystem).
   const BodyPointFrame f0(s0), f1(s1);
   const int n = static_cast<int>(lines_.size());
-  runner_->ForEach(n, [&](int i) {
+  // Task 0 first accepts s_{n+1}: the radiation memory's convolution sums (≈ 26 µs on the case
+  // study, its 8 blocks of lags: HullLoadModel::BeginAccept) as chunks of the runner's nested phase,
+  // and beside them, one chunk per hull model, that model's time-only loads at the step's two new
+  // stage times (the memos of HullLoadModel::Prefetch, as Step's last line task fills them; no
+  // AcceptStep touches them, and each model only its own). On a runner without a nested phase they
+  // run in that order. The blocks' sums are added in block order by EndAccept, and a prefetched
+  // load is the value the RK4 would compute: the same bits either way.
+  ParallelRunner* nested = runner_->Nested();
+  SerialRunner serial;
+  runner_->ForEach(n + 1, [&](int i) {
     if (i == 0) {
-      hull_->AcceptStep(s1, t_new);
+      hull_->BeginAccept(s1, t_new);
+      const int parts = hull_->AcceptParts();
+      (nested != nullptr ? nested : static_cast<ParallelRunner*>(&serial))
+          ->ForEach(parts + hull_->num_models(), [&](int c) {
+            if (c < parts) {
+              hull_->AcceptPart(c);
+            } else {
+              hull_->PrefetchModel(c - parts, t_new + 0.5 * dt);
+              hull_->PrefetchModel(c - parts, t_new + dt);
+            }
+          });
+      hull_->EndAccept();
       StageLoads stage(this);
       s2 = Rk4Step(hull_->properties(), s1, t_new, dt, stage);
+      return;
     }
-    AdvanceLine(i, dt, s0, s1, f0, f1);
+    AdvanceLine(i - 1, dt, s0, s1, f0, f1);
   });
   const auto t2 = Clock::now();
   timings_.lines += Seconds(t1, t2);  // the hull's overlapped step included

@@ -16,17 +16,19 @@
 // Written as the loop above, the lag is: the hull step uses the line loads of the start of the step.
 //
 // Pipelined (SetPipelined, analysis.coupling.pipelined): the hull runs one step ahead of the lines.
-// Entering step [t_n, t_{n+1}] the hull's s_{n+1} is known already; in ONE parallel phase the lines
-// advance over [t_n, t_{n+1}] (their fairleads as in 2. above, from s_n and s_{n+1}) while line 0's
-// task, before its line, integrates the hull over [t_{n+1}, t_{n+2}] (RK4 as in 1.) with the line
-// loads extrapolated linearly in time from their values at t_n and t_{n-1}:
+// Entering step [t_n, t_{n+1}] the hull's s_{n+1} is known already; in ONE parallel phase of n + 1
+// tasks the lines advance over [t_n, t_{n+1}] (tasks 1..n; their fairleads as in 2. above, from s_n
+// and s_{n+1}) while task 0 integrates the hull over [t_{n+1}, t_{n+2}] (RK4 as in 1.) with the line
+// loads extrapolated linearly in time from their values at t_n and t_{n-1} (the runner must be
+// built for n + 1 indices: RunnerIndices in floating_system.h):
 //   F(t) = F_n + (t − t_n) (F_n − F_{n−1}) / (t_n − t_{n−1})   (force, and moment about the CG),
 // then 4. gives F_{n+1}. The held load of the paper's scheme is off by O(Δt) over the step (a
 // first-order lag); the extrapolated one by O(Δt²), so the coupling is second order. No phase of
 // the hull precedes the lines any more: the hull's RK4 overlaps them (docs/performance.md §28). The
 // first step (and a step of another size than the one before) integrates the hull serially first,
-// with F_{n−1} = F_n at the start (the held load). The members then run on a serial runner inside
-// that task (a task cannot start a phase of its own runner): same bits, no look-ahead.
+// with F_{n−1} = F_n at the start (the held load). The members then run on the runner's nested
+// phase inside that task (ParallelRunner::Nested; a serial runner where there is none): same bits,
+// no look-ahead.
 #include <chrono>
 #include <string>
 #include <vector>

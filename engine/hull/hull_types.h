@@ -59,6 +59,14 @@ class HullLoadModel {
   // only data that neither its own AcceptStep nor any other model touches. It must not change what
   // a later Add returns (the same bits with or without it).
   virtual void Prefetch(double /*t_s*/) {}
+  // AcceptStep in parts, for a caller that runs them concurrently (the pipelined weak coupling's
+  // hull task, docs/performance.md §33): BeginAccept(s, t_s), then AcceptPart(k) for every k in
+  // [0, AcceptParts()) in any order or at once (each part writes only its own data), then
+  // EndAccept(). Together exactly AcceptStep(s, t_s), the same bits. Default: all in BeginAccept.
+  virtual void BeginAccept(const RigidBodyState& s, double t_s) { AcceptStep(s, t_s); }
+  virtual int AcceptParts() const { return 0; }
+  virtual void AcceptPart(int /*k*/) {}
+  virtual void EndAccept() {}
 };
 
 }  // namespace fps::engine

@@ -82,6 +82,7 @@ RadiationMemory::RadiationMemory(RetardationKernel kernel, const Mat6& added_mas
   FPS_DEMAND(kernel_.k.size() >= 2 && kernel_.dt_s > 0.0,
              "kernel needs >= 2 samples, has " << kernel_.k.size() << ", dt=" << kernel_.dt_s);
   history_.assign(kernel_.k.size(), Vec6::Zero());
+  for (int b = 0; b < kSumBlocks; ++b) part_p_[b] = part_q_[b] = Vec6::Zero();
   decoupled_ = true;
   for (const Mat6& m : kernel_.k)
     for (int i = 0; i < 6; ++i)
@@ -117,14 +118,21 @@ void RadiationMemory::Add(const RigidBodyState& s, const LoadContext& ctx, HullL
 }
 
 void RadiationMemory::AcceptStep(const RigidBodyState& s, double t_s) {
+  BeginAccept(s, t_s);
+  for (int b = 0; b < AcceptParts(); ++b) AcceptPart(b);
+  EndAccept();
+}
+
+void RadiationMemory::BeginAccept(const RigidBodyState& s, double t_s) {
   const double dt = kernel_.dt_s;
   const Vec6 xdot = ReferenceVelocity(s, ReferenceOffset(s, p_GO_body_));
   const std::size_t size = history_.size();
   const double c = (t_s - t_last_s_) / dt;
+  pending_ = Pending::kNone;
   if (std::abs(t_s - t_last_s_) <= kTimeSlackFraction * dt) {
     history_[head_] = xdot;  // the initial state: replaces h_0
     t_last_s_ = t_s;
-    UpdateSums(/*shifted_only=*/false);
+    pending_ = Pending::kBoth;
   } else if (c > kTimeSlackFraction && c < 1.0 - kTimeSlackFraction) {
     // A sub-step of a halved step (an implicit integrator's step cut): the history stays on the grid
     // of whole steps. Until the step completes, trials at t_m + c dt keep seeing the history
@@ -138,10 +146,10 @@ void RadiationMemory::AcceptStep(const RigidBodyState& s, double t_s) {
     history_[head_] = xdot;
     t_last_s_ = t_s;
     // After the shift h'_n = h_{n-1} for n >= 1 (only the oldest sample was overwritten), so the new
-    // Q' = Σ w_n K_n h'_n is the old P term by term: the same products summed in the same order, the
-    // same bits. Only P' (which holds the new h'_0) is summed again: half the work of both.
+    // Q' = Σ w_n K_n h'_n is the old P term by term: the same products summed in the same blocks and
+    // order, the same bits. Only P' (which holds the new h'_0) is summed again: half the work of both.
     sum_aligned_ = sum_shifted_;
-    UpdateSums(/*shifted_only=*/true);
+    pending_ = Pending::kShifted;
   }
 }
 
@@ -165,51 +173,53 @@ inline void AddDecoupled(const double* __restrict kb, double w, const double* __
 }
 }  // namespace
 
-void RadiationMemory::UpdateSums(bool shifted_only) {
+// Block b's partial sums over its lags n in ascending order: P_b = Σ w_n K_n h_{n-1} and (both) Q_b =
+// Σ w_n K_n h_n, the weight ½ on n = N only (in the last block).
+void RadiationMemory::AcceptPart(int b) {
+  if (pending_ == Pending::kNone || b < 0 || b >= kSumBlocks) return;
+  const bool both = pending_ == Pending::kBoth;
   const std::size_t size = history_.size();
   const std::size_t n_last = size - 1;  // N
+  const std::size_t lo = BlockBegin(b), hi = BlockBegin(b + 1);
+  const std::size_t plain_end = std::min(hi, n_last);  // lags before N: weight 1
   Vec6 p = Vec6::Zero(), q = Vec6::Zero();
-  std::size_t prev = head_;  // index of h_{n-1}
+  std::size_t prev = (head_ + lo - 1) % size;  // index of h_{lo-1}
   if (decoupled_) {
-    // The weights are 1 up to N - 1 and 1/2 at N (trapezoid); the lag loops without a branch.
-    const double* kb = k_blocks_.data() + 18;
-    if (shifted_only) {
-      for (std::size_t n = 1; n < n_last; ++n, kb += 18) {
-        AddDecoupled<false>(kb, 1.0, history_[prev].data(), p.data());
-        prev = prev + 1 == size ? 0 : prev + 1;
-      }
-      AddDecoupled<true>(kb, 0.5, history_[prev].data(), p.data());
-    } else {
-      for (std::size_t n = 1; n <= n_last; ++n, kb += 18) {
-        const std::size_t cur = prev + 1 == size ? 0 : prev + 1;
-        const double w = n == n_last ? 0.5 : 1.0;
-        AddDecoupled<true>(kb, w, history_[prev].data(), p.data());
-        AddDecoupled<true>(kb, w, history_[cur].data(), q.data());
-        prev = cur;
-      }
+    const double* kb = k_blocks_.data() + 18 * lo;
+    for (std::size_t n = lo; n < plain_end; ++n, kb += 18) {
+      const std::size_t cur = prev + 1 == size ? 0 : prev + 1;
+      AddDecoupled<false>(kb, 1.0, history_[prev].data(), p.data());
+      if (both) AddDecoupled<false>(kb, 1.0, history_[cur].data(), q.data());
+      prev = cur;
     }
-    sum_shifted_ = p;
-    if (!shifted_only) sum_aligned_ = q;
-    return;
-  }
-  if (shifted_only) {
-    for (std::size_t n = 1; n <= n_last; ++n) {
+    if (hi == n_last + 1 && lo <= n_last) {  // lag N, in the last block
+      const std::size_t cur = prev + 1 == size ? 0 : prev + 1;
+      AddDecoupled<true>(kb, 0.5, history_[prev].data(), p.data());
+      if (both) AddDecoupled<true>(kb, 0.5, history_[cur].data(), q.data());
+    }
+  } else {
+    for (std::size_t n = lo; n < hi; ++n) {
+      const std::size_t cur = prev + 1 == size ? 0 : prev + 1;
       const double w = n == n_last ? 0.5 : 1.0;
       p.noalias() += w * (kernel_.k[n] * history_[prev]);
-      prev = prev + 1 == size ? 0 : prev + 1;
+      if (both) q.noalias() += w * (kernel_.k[n] * history_[cur]);
+      prev = cur;
     }
-    sum_shifted_ = p;
-    return;
   }
-  for (std::size_t n = 1; n <= n_last; ++n) {
-    const std::size_t cur = prev + 1 == size ? 0 : prev + 1;
-    const double w = n == n_last ? 0.5 : 1.0;
-    p.noalias() += w * (kernel_.k[n] * history_[prev]);
-    q.noalias() += w * (kernel_.k[n] * history_[cur]);
-    prev = cur;
-  }
+  part_p_[b] = p;
+  if (both) part_q_[b] = q;
+}
+
+void RadiationMemory::EndAccept() {
+  if (pending_ == Pending::kNone) return;
+  Vec6 p = Vec6::Zero(), q = Vec6::Zero();
+  for (int b = 0; b < kSumBlocks; ++b) p += part_p_[b];
   sum_shifted_ = p;
-  sum_aligned_ = q;
+  if (pending_ == Pending::kBoth) {
+    for (int b = 0; b < kSumBlocks; ++b) q += part_q_[b];
+    sum_aligned_ = q;
+  }
+  pending_ = Pending::kNone;
 }
 
 // ---- LinearRadiation ----------------------------------------------------------------------------

@@ -4,6 +4,7 @@
 //   F_rad(t) = -A∞ ẍ_O(t) - ∫₀^{T_c} K(τ) ẋ_O(t - τ) dτ,    K(t) = (2/π) ∫₀^Ω B(ω) cos(ωt) dω
 // with ẋ_O = [v_O; ω_g] the 6-DOF reference-point velocity (see wamit_reference_point.h).
 #include <span>
+#include <cstddef>
 #include <vector>
 
 #include "engine/core/types.h"
@@ -69,6 +70,15 @@ class RadiationMemory final : public HullLoadModel {
 
   void Add(const RigidBodyState& s, const LoadContext& ctx, HullLoads& out) override;
   void AcceptStep(const RigidBodyState& s, double t_s) override;
+  // The sums in kSumBlocks blocks of lags (HullLoadModel::BeginAccept): each a partial sum over its
+  // lags in ascending order, the blocks then added in block order. AcceptStep runs the same calls,
+  // so the bits do not depend on who runs the blocks. (Since session 22; before, one running sum
+  // over all lags: the values differ by round-off.)
+  static constexpr int kSumBlocks = 8;
+  void BeginAccept(const RigidBodyState& s, double t_s) override;
+  int AcceptParts() const override { return pending_ == Pending::kNone ? 0 : kSumBlocks; }
+  void AcceptPart(int k) override;
+  void EndAccept() override;
 
   // The memory load -I about O for a trial reference velocity at time t_s (the part of Add without
   // A∞ and without the CG transfer).
@@ -82,8 +92,10 @@ class RadiationMemory final : public HullLoadModel {
 
  private:
   double StageFraction(double t_s) const;
-  // P and Q from the history; shifted_only: P alone (Q already set, see AcceptStep).
-  void UpdateSums(bool shifted_only);
+  // Lags [BlockBegin(b), BlockBegin(b + 1)) of block b; they partition 1..N.
+  std::size_t BlockBegin(int b) const { return 1 + static_cast<std::size_t>(b) * (history_.size() - 1) / kSumBlocks; }
+  // What EndAccept must form: nothing (a sub-step), P alone (Q already set, see AcceptStep), or both.
+  enum class Pending { kNone, kShifted, kBoth };
 
   RetardationKernel kernel_;
   bool decoupled_ = false;
@@ -97,6 +109,8 @@ class RadiationMemory final : public HullLoadModel {
   double t_last_s_;
   Vec6 sum_shifted_ = Vec6::Zero();  // P = Σ_{n=1}^{N} w_n K_n h_{n-1}
   Vec6 sum_aligned_ = Vec6::Zero();  // Q = Σ_{n=1}^{N} w_n K_n h_n  (w_N = ½, else 1)
+  Pending pending_ = Pending::kNone;
+  Vec6 part_p_[kSumBlocks], part_q_[kSumBlocks];  // the blocks' partial sums of P and Q
 };
 
 // The simpler alternative: constant coefficients, F = -A ẍ_O - B ẋ_O about O (e.g. A(ω_p), B(ω_p)

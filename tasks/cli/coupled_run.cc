@@ -109,7 +109,8 @@ int StaticsCoupled(const engine::Scenario& sc, const CoupledRunOptions& o) {
 int RunCoupled(const engine::Scenario& sc, const CoupledRunOptions& o) {
   using Clock = std::chrono::steady_clock;
   const auto wall0 = Clock::now();
-  GraphRunner runner(static_cast<int>(sc.lines.size()), o.threads);
+  const int indices = engine::FloatingSystem::RunnerIndices(sc);  // a pipelined WkC hull's task too
+  GraphRunner runner(indices, o.threads);
   // --trace: the recorder wraps the graph runner (the same schedule; it only timestamps each task)
   // and streams finished phases to the trace, which is complete JSON after every flush.
   std::unique_ptr<TaskRecorder> recorder;
@@ -119,7 +120,7 @@ int RunCoupled(const engine::Scenario& sc, const CoupledRunOptions& o) {
     std::error_code ec;
     if (!parent.empty()) std::filesystem::create_directories(parent, ec);  // the writer reports failures
     trace = std::make_unique<ChromeTraceWriter>(o.trace_file);
-    recorder = std::make_unique<TaskRecorder>(&runner, std::max(1, static_cast<int>(sc.lines.size())));
+    recorder = std::make_unique<TaskRecorder>(&runner, indices);
     recorder->AttachTrace(trace.get());
   }
   engine::ParallelRunner* used = recorder ? static_cast<engine::ParallelRunner*>(recorder.get()) : &runner;

@@ -19,7 +19,16 @@ GraphRunner::GraphRunner(int max_n, int threads)
     for (int i = 0; i < max_n_; ++i) {
       nodes_.push_back(std::make_unique<flow::continue_node<flow::continue_msg>>(
           *graph_, [this, i](const flow::continue_msg&) {
-            if (i < n_) (*body_)(i);
+            if (i < n_) {
+              nested_.Help();  // a published nested phase first (help_first_phase.h)
+              const bool last = started_.fetch_add(1, std::memory_order_relaxed) + 1 == n_;
+              {
+                TaskScope scope(&nested_);
+                (*body_)(i);
+              }
+              // No task left to start (this one was the last, or came after it): serve the chain.
+              if (last || started_.load(std::memory_order_relaxed) >= n_) nested_.HelpWhileActive();
+            }
             return flow::continue_msg();
           }));
       flow::make_edge(*start_, *nodes_.back());
@@ -41,6 +50,7 @@ void GraphRunner::ForEach(int n, engine::IndexFunctionRef body) {
   if (n <= 0) return;
   n_ = n;
   body_ = &body;
+  started_.store(0, std::memory_order_relaxed);
   arena_.execute([&] {
     try {
       start_->try_put(flow::continue_msg());

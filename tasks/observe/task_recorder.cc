@@ -29,12 +29,74 @@ int ThreadSlot() {
 }  // namespace
 
 TaskRecorder::TaskRecorder(engine::ParallelRunner* inner, int max_n, int phase_capacity)
-    : inner_(inner), max_n_(max_n), capacity_(phase_capacity), epoch_ns_(SteadyNs()) {
+    : inner_(inner),
+      nested_inner_(inner != nullptr ? inner->Nested() : nullptr),
+      max_n_(max_n),
+      capacity_(phase_capacity),
+      epoch_ns_(SteadyNs()) {
   FPS_DEMAND(inner_ != nullptr, "TaskRecorder needs a runner to wrap");
   FPS_DEMAND(max_n_ >= 1 && capacity_ >= 1, "max_n " << max_n_ << " phase_capacity " << capacity_);
   phases_.resize(static_cast<std::size_t>(capacity_));
   steps_.resize(static_cast<std::size_t>(capacity_));
   events_.resize(static_cast<std::size_t>(capacity_) * static_cast<std::size_t>(max_n_));
+  if (nested_inner_ != nullptr) {
+    // A pipelined WkC step runs 5 nested phases inside its one outer phase (the accept beside the
+    // time-only loads, then the hull's 4 RK4 stages): room for 8.
+    constexpr int kNestedPerPhase = 8;
+    nested_.owner_ = this;
+    // A nested phase may be wider than the outer one (the radiation blocks beside every model).
+    constexpr int kNestedMinWidth = 64;
+    nested_.capacity_ = kNestedPerPhase * capacity_;
+    nested_.max_n_ = std::max(max_n_, kNestedMinWidth);
+    nested_.phases_.resize(static_cast<std::size_t>(nested_.capacity_));
+    nested_.events_.resize(static_cast<std::size_t>(nested_.capacity_) * static_cast<std::size_t>(nested_.max_n_));
+  }
+}
+
+// Runs on the thread that calls it (inside an outer body, or between outer phases); each index
+// writes its own event slot; the outer join publishes everything to the readers.
+void TaskRecorder::NestedRecorder::ForEach(int n, engine::IndexFunctionRef body) {
+  TaskRecorder& o = *owner_;
+  FPS_DEMAND(n <= max_n_, "nested ForEach over " << n << " items on a recorder built for " << max_n_);
+  if (n <= 0) return;
+  const std::int64_t seq = next_++;
+  NestedPhaseRecord& p = phases_[static_cast<std::size_t>(seq % capacity_)];
+  p.seq = seq;
+  p.outer_phase = o.in_for_each_ ? o.next_phase_ - 1 : -1;
+  p.n = n;
+  p.slot = ThreadSlot();
+  p.state = PhaseState::kRunning;
+  TaskEvent* ev = events_.data() + static_cast<std::size_t>(seq % capacity_) * static_cast<std::size_t>(max_n_);
+  std::fill(ev, ev + n, TaskEvent{});
+  p.begin_ns = o.NowNs();
+  try {
+    o.nested_inner_->ForEach(n, [&](int i) {
+      TaskEvent& e = ev[i];
+      e.slot = ThreadSlot();
+      e.start_ns = o.NowNs();
+      body(i);
+      e.end_ns = o.NowNs();
+    });
+  } catch (...) {
+    p.end_ns = o.NowNs();
+    p.state = PhaseState::kFailed;
+    throw;
+  }
+  p.end_ns = o.NowNs();
+  p.state = PhaseState::kDone;
+}
+
+const NestedPhaseRecord* TaskRecorder::nested_phase(std::int64_t seq) const {
+  if (seq < oldest_nested() || seq >= nested_.next_) return nullptr;
+  return &nested_.phases_[static_cast<std::size_t>(seq % nested_.capacity_)];
+}
+
+std::span<const TaskEvent> TaskRecorder::nested_events(std::int64_t seq) const {
+  const NestedPhaseRecord* p = nested_phase(seq);
+  if (p == nullptr) return {};
+  return std::span<const TaskEvent>(nested_.events_.data() + static_cast<std::size_t>(seq % nested_.capacity_) *
+                                                                 static_cast<std::size_t>(nested_.max_n_),
+                                    static_cast<std::size_t>(p->n));
 }
 
 TaskRecorder::~TaskRecorder() = default;

@@ -19,6 +19,12 @@
 // Labels: SetPhaseLabel("wkc.lines") names the following phases (sticky) for the trace; the default
 // is "phase k", k the position of the ForEach within its step (the global phase number outside
 // steps).
+// Nested phases (ParallelRunner::Nested, docs/performance.md §33): when the wrapped runner has a
+// nested runner, Nested() returns a recording wrapper of it. Its phases go to a ring of their own
+// (8 per outer phase slot, each up to max(max_n, 64) wide, allocated at construction), each with the outer phase it ran inside
+// (-1: outside any), the calling thread's slot, its begin/end and its indices' events. One caller
+// at a time (the nested runner's own rule); read them between outer ForEach calls. The Chrome trace
+// does not show them (yet).
 #include <cstdint>
 #include <span>
 #include <string_view>
@@ -52,6 +58,15 @@ struct PhaseRecord {
   char label[kLabelCapacity] = {};  // "" means the default "phase <index_in_step>"
 };
 
+struct NestedPhaseRecord {
+  std::int64_t seq = -1;          // 0, 1, 2, ... over the run
+  std::int64_t outer_phase = -1;  // the outer phase it ran inside, -1 outside any
+  int n = 0;
+  int slot = 0;                   // the calling thread's slot
+  std::int64_t begin_ns = 0, end_ns = 0;
+  PhaseState state = PhaseState::kRunning;
+};
+
 struct StepRecord {
   std::int64_t seq = -1;
   std::int64_t begin_ns = 0, end_ns = -1;   // end -1 while the step is open
@@ -76,6 +91,8 @@ class TaskRecorder final : public engine::ParallelRunner {
 
   void ForEach(int n, engine::IndexFunctionRef body) override;
   int threads() const override { return inner_->threads(); }
+  // The recording wrapper of the inner runner's nested runner (nullptr when it has none).
+  engine::ParallelRunner* Nested() override { return nested_inner_ != nullptr ? &nested_ : nullptr; }
 
   // Sticky label of the following phases (truncated to 31 bytes); "" restores the default.
   void SetPhaseLabel(std::string_view label);
@@ -106,6 +123,14 @@ class TaskRecorder final : public engine::ParallelRunner {
   void IndexCosts(int k, IndexCostStats* stats) const;
   // Time on the recorder's clock (ns since its epoch).
   std::int64_t NowNs() const;
+  // Nested phases (see the header comment): started so far, the oldest held, a record (nullptr when
+  // not held) and its n events.
+  std::int64_t nested_started() const { return nested_.next_; }
+  std::int64_t oldest_nested() const {
+    return nested_.next_ > nested_.capacity_ ? nested_.next_ - nested_.capacity_ : 0;
+  }
+  const NestedPhaseRecord* nested_phase(std::int64_t seq) const;
+  std::span<const TaskEvent> nested_events(std::int64_t seq) const;
 
  private:
   PhaseRecord& PhaseSlot(std::int64_t seq) { return phases_[static_cast<std::size_t>(seq % capacity_)]; }
@@ -114,7 +139,21 @@ class TaskRecorder final : public engine::ParallelRunner {
   }
   void FlushBeforeOverwrite();
 
+  class NestedRecorder final : public engine::ParallelRunner {
+   public:
+    void ForEach(int n, engine::IndexFunctionRef body) override;
+    int threads() const override { return owner_->threads(); }
+    TaskRecorder* owner_ = nullptr;
+    int capacity_ = 0;
+    int max_n_ = 0;  // widest nested phase: max(the recorder's max_n, 64)
+    std::int64_t next_ = 0;
+    std::vector<NestedPhaseRecord> phases_;
+    std::vector<TaskEvent> events_;  // capacity_ × max_n
+  };
+
   engine::ParallelRunner* inner_;
+  engine::ParallelRunner* nested_inner_;
+  NestedRecorder nested_;
   int max_n_;
   int capacity_;
   std::int64_t epoch_ns_;

@@ -36,8 +36,17 @@ PartitionedRunner::PartitionedRunner(int max_n, int threads, PartitionOptions op
     for (int g = 0; g < max_groups_; ++g) {
       nodes_.push_back(std::make_unique<flow::continue_node<flow::continue_msg>>(
           *graph_, [this, g](const flow::continue_msg&) {
-            if (g < assignment_.groups())
-              for (int i : assignment_.group(g)) (*body_)(i);
+            const int groups = assignment_.groups();
+            if (g < groups) {
+              started_.fetch_add(1, std::memory_order_relaxed);
+              for (int i : assignment_.group(g)) {
+                nested_.Help();  // a published nested phase first (help_first_phase.h)
+                TaskScope scope(&nested_);
+                (*body_)(i);
+              }
+              // No group left to start: serve the chain while it runs.
+              if (started_.load(std::memory_order_relaxed) >= groups) nested_.HelpWhileActive();
+            }
             return flow::continue_msg();
           }));
       flow::make_edge(*start_, *nodes_.back());
@@ -132,6 +141,7 @@ void PartitionedRunner::ForEach(int n, engine::IndexFunctionRef body) {
   if (n <= 0) return;
   Prepare(n);
   body_ = &body;
+  started_.store(0, std::memory_order_relaxed);
   arena_.execute([&] {
     try {
       start_->try_put(flow::continue_msg());

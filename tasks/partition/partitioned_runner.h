@@ -23,6 +23,7 @@
 // advance); a StC step is one phase per PrepareStep plus three per Newton iteration, so to rebalance
 // every K StC steps pass K times the phases per step. Until the first costs arrive every index
 // costs 1 (with grain 1: round robin).
+#include <atomic>
 #include <memory>
 #include <span>
 #include <vector>
@@ -32,6 +33,7 @@
 #include <oneapi/tbb/task_arena.h>
 
 #include "engine/core/parallel_runner.h"
+#include "tasks/graph/help_first_phase.h"
 #include "tasks/observe/task_recorder.h"
 #include "tasks/partition/assignment.h"
 
@@ -52,6 +54,8 @@ class PartitionedRunner final : public engine::ParallelRunner {
 
   void ForEach(int n, engine::IndexFunctionRef body) override;
   int threads() const override { return threads_; }
+  // A HelpFirstPhase that every task serves before each of its indices (help_first_phase.h).
+  engine::ParallelRunner* Nested() override { return &nested_; }
 
   // LPT: measured costs come from `recorder` (nullptr: none). Its max_n must cover this runner's.
   void SetCostSource(const TaskRecorder* recorder);
@@ -72,6 +76,8 @@ class PartitionedRunner final : public engine::ParallelRunner {
 
   int max_n_;
   int threads_;
+  HelpFirstPhase nested_{threads_};
+  std::atomic<int> started_{0};  // groups of the current ForEach that began
   PartitionOptions options_;
   int max_groups_;
   Assignment assignment_;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <map>
+#include <span>
 
 #include "engine/core/error.h"
 
@@ -25,13 +26,55 @@ bool RecordedStepProfile(const TaskRecorder& rec, std::int64_t step, StepProfile
   return true;
 }
 
-std::vector<StepProfile> RecordedStepProfiles(const TaskRecorder& rec) {
+namespace {
+// Every step still in the ring that `one` accepts, oldest first.
+template <class One>
+std::vector<StepProfile> EveryStep(const TaskRecorder& rec, One one) {
   std::vector<StepProfile> out;
   for (std::int64_t s = rec.oldest_step(); s < rec.steps_started(); ++s) {
     StepProfile p;
-    if (RecordedStepProfile(rec, s, &p)) out.push_back(std::move(p));
+    if (one(rec, s, &p)) out.push_back(std::move(p));
   }
   return out;
+}
+}  // namespace
+
+std::vector<StepProfile> RecordedStepProfiles(const TaskRecorder& rec) { return EveryStep(rec, RecordedStepProfile); }
+
+bool RecordedHelpFirstProfile(const TaskRecorder& rec, std::int64_t step, StepProfile* out) {
+  const StepRecord* s = rec.step(step);
+  if (s == nullptr || !s->done() || s->end_phase != s->first_phase + 1 || s->first_phase < rec.oldest_phase())
+    return false;
+  const PhaseRecord& p = *rec.phase(s->first_phase);
+  if (p.state != PhaseState::kDone || p.n < 1) return false;
+  const std::span<const TaskEvent> ev = rec.events(s->first_phase);
+  constexpr double kS = 1e-9;
+  out->phases.clear();
+  std::int64_t last_end = ev[0].start_ns;
+  bool first = true;
+  for (std::int64_t q = rec.oldest_nested(); q < rec.nested_started(); ++q) {
+    const NestedPhaseRecord& np = *rec.nested_phase(q);
+    if (np.outer_phase != p.seq) continue;
+    // The oldest one held may not be the phase's first: an older one of it may have been dropped.
+    if (first && q == rec.oldest_nested() && q > 0) return false;
+    first = false;
+    if (np.state != PhaseState::kDone) return false;
+    StepProfile::Phase ph;
+    ph.serial_before_s = static_cast<double>(np.begin_ns - last_end) * kS;
+    for (const TaskEvent& e : rec.nested_events(q)) ph.cost_s.push_back(static_cast<double>(e.duration_ns()) * kS);
+    out->phases.push_back(std::move(ph));
+    last_end = np.end_ns;
+  }
+  StepProfile::Phase lines;
+  lines.serial_before_s = static_cast<double>(ev[0].end_ns - last_end) * kS;
+  for (std::size_t i = 1; i < ev.size(); ++i) lines.cost_s.push_back(static_cast<double>(ev[i].duration_ns()) * kS);
+  out->phases.push_back(std::move(lines));
+  out->serial_after_s = static_cast<double>((s->end_ns - p.end_ns) + (p.begin_ns - s->begin_ns)) * kS;
+  return true;
+}
+
+std::vector<StepProfile> RecordedHelpFirstProfiles(const TaskRecorder& rec) {
+  return EveryStep(rec, RecordedHelpFirstProfile);
 }
 
 namespace {

@@ -21,6 +21,17 @@ bool RecordedStepProfile(const TaskRecorder& recorder, std::int64_t step, StepPr
 // Every complete step still in the ring, oldest first.
 std::vector<StepProfile> RecordedStepProfiles(const TaskRecorder& recorder);
 
+// A pipelined weak-coupling step recorded on a runner with a nested phase (docs/performance.md
+// §33): ONE outer phase whose task 0 ran the hull's chain, its nested phases (the members' chunks)
+// inside it. Written in the shape OverlapChain reads: one phase per nested phase, serial_before =
+// its begin − the end of the nested phase before it (task 0's start for the first), then the line
+// phase (tasks 1..n), whose serial_before is the chain's tail (task 0's end − the last nested
+// end); serial_after = the step's serial parts before and after its phase. So
+// OverlapChain(profile, n) gives the SimulateHelpFirstStep input. False when the step is open, not
+// held (or its nested phases are not), has another number of phases, or a phase failed.
+bool RecordedHelpFirstProfile(const TaskRecorder& recorder, std::int64_t step, StepProfile* out);
+std::vector<StepProfile> RecordedHelpFirstProfiles(const TaskRecorder& recorder);
+
 // A typical step of a recording: among the steps with the most common shape (number of phases and
 // n of each), the element-wise MEDIAN of every serial part and of every (phase, index) cost. On a
 // shared machine a preemption of milliseconds lands inside some task of most long steps; it is not a

@@ -162,6 +162,25 @@ double OverlappedStep::SerialRunnerSeconds() const {
   return s;
 }
 
+namespace {
+// The parts of an overlapped step's result that do not depend on how it was scheduled: T₁, the
+// makespan (one per_phase, the phase's span, the serial part after), busy times and the work bound.
+SimResult OverlappedResult(const OverlappedStep& step, const SimOverheads& o, double span,
+                           const std::vector<double>& busy) {
+  SimResult r;
+  r.serial_runner_s = step.SerialRunnerSeconds();
+  r.serial_part_s = step.serial_after_s;
+  r.makespan_s = o.per_phase_s + span + step.serial_after_s;
+  double total_busy = 0.0;
+  for (double b : busy) total_busy += b;
+  r.sum_max_busy_s = *std::max_element(busy.begin(), busy.end());
+  r.sum_mean_busy_s = total_busy / static_cast<double>(busy.size());
+  r.imbalance = r.sum_mean_busy_s > 0.0 ? r.sum_max_busy_s / r.sum_mean_busy_s : 1.0;
+  r.work_bound_s = o.per_phase_s + r.sum_mean_busy_s + step.serial_after_s;
+  return r;
+}
+}  // namespace
+
 SimResult SimulateOverlappedStep(const OverlappedStep& step, const SimConfig& c) {
   FPS_DEMAND(c.cores >= 1, "cores " << c.cores);
   const SimOverheads& o = c.overheads;
@@ -228,16 +247,7 @@ SimResult SimulateOverlappedStep(const OverlappedStep& step, const SimConfig& c)
     }
     makespan = std::max(makespan, free_at[core]);
   }
-  SimResult r;
-  r.serial_runner_s = step.SerialRunnerSeconds();
-  r.serial_part_s = step.serial_after_s;
-  r.makespan_s = o.per_phase_s + makespan + step.serial_after_s;
-  double total_busy = 0.0;
-  for (double b : busy) total_busy += b;
-  r.sum_max_busy_s = *std::max_element(busy.begin(), busy.end());
-  r.sum_mean_busy_s = total_busy / P;
-  r.imbalance = r.sum_mean_busy_s > 0.0 ? r.sum_max_busy_s / r.sum_mean_busy_s : 1.0;
-  r.work_bound_s = o.per_phase_s + r.sum_mean_busy_s + step.serial_after_s;
+  SimResult r = OverlappedResult(step, o, makespan, busy);
   double chain_cp = o.per_spawn_s + task_cost + step.chain_tail_s, heaviest = 0.0;
   for (const StepProfile::Phase& st : step.chain) {
     chain_cp += task_cost + st.serial_before_s;
@@ -254,6 +264,120 @@ SimResult SimulateOverlappedStep(const OverlappedStep& step, const SimConfig& c)
     items += 1 + static_cast<int>(st.cost_s.size());
   }
   r.loss_overhead_s = o.per_phase_s + (spawns * o.per_spawn_s + items * task_cost) / P;
+  r.loss_idle_s = r.makespan_s - r.serial_runner_s / P - r.loss_serial_s - r.loss_overhead_s;
+  r.speedup = r.makespan_s > 0.0 ? r.serial_runner_s / r.makespan_s : 0.0;
+  r.efficiency = r.speedup / P;
+  return r;
+}
+
+SimResult SimulateHelpFirstStep(const OverlappedStep& step, const SimConfig& c) {
+  FPS_DEMAND(c.cores >= 1, "cores " << c.cores);
+  const SimOverheads& o = c.overheads;
+  const int P = c.cores;
+  const int n = static_cast<int>(step.tasks_s.size());
+  const int stages = static_cast<int>(step.chain.size());
+  const double task_cost = o.per_task_s + o.per_index_s;
+  std::vector<double> free_at(static_cast<std::size_t>(P), 0.0), busy(static_cast<std::size_t>(P), 0.0);
+  std::vector<bool> retired(static_cast<std::size_t>(P), false);
+  free_at[0] = busy[0] = (n + 1) * o.per_spawn_s;  // core 0 spawns task 0, then the n line tasks
+  auto release = [&](int j) { return (j + 1) * o.per_spawn_s; };  // task j in 0..n (0 = the hull)
+  auto stage_chunks = [&](int st) { return st < stages ? static_cast<int>(step.chain[st].cost_s.size()) : 0; };
+  auto chain_serial = [&](int st) { return st < stages ? step.chain[st].serial_before_s : step.chain_tail_s; };
+  // The chain: stage s; in_serial while the hull core runs its serial part (ending at its free_at);
+  // else the stage's chunks are published: next_chunk to claim, chunks_end the latest end so far.
+  int next_task = 0, hull_core = -1, s = 0, next_chunk = 0;
+  bool in_serial = true, chain_done = false;
+  double chunks_end = 0.0, makespan = free_at[0];
+  auto chunks_open = [&]() { return hull_core >= 0 && !chain_done && !in_serial && next_chunk < stage_chunks(s); };
+  auto claim = [&](int core, double t) {
+    free_at[core] = t + o.per_index_s + step.chain[s].cost_s[next_chunk++];
+    busy[core] += free_at[core] - t;
+    chunks_end = std::max(chunks_end, free_at[core]);
+  };
+  // The hull core at time t after its serial part of stage s ended: publish the chunks (or, for the
+  // tail or a stage without chunks, go on).
+  auto after_serial = [&](int core, double t) {
+    for (;;) {
+      if (s == stages) {  // the tail ended
+        chain_done = true;
+        return;
+      }
+      if (stage_chunks(s) > 0) {
+        in_serial = false;
+        next_chunk = 0;
+        chunks_end = t;
+        claim(core, t);
+        return;
+      }
+      ++s;
+      free_at[core] = t + chain_serial(s);
+      busy[core] += free_at[core] - t;
+      if (free_at[core] > t) return;  // its serial part ends later
+    }
+  };
+  for (;;) {
+    int core = -1;
+    for (int k = 0; k < P; ++k)  // the earliest; on a tie the hull core (a waiting core then sees its move)
+      if (!retired[k] && (core < 0 || free_at[k] < free_at[core] || (free_at[k] == free_at[core] && k == hull_core)))
+        core = k;
+    if (core < 0) break;
+    const double t = free_at[core];
+    makespan = std::max(makespan, t);
+    if (core == hull_core && !chain_done) {
+      if (in_serial) {
+        after_serial(core, t);
+      } else if (next_chunk < stage_chunks(s)) {
+        claim(core, t);
+      } else {
+        // Every chunk claimed: wait for the last, then the next serial part.
+        const double t0 = std::max(t, chunks_end);
+        ++s;
+        in_serial = true;
+        free_at[core] = t0 + chain_serial(s);
+        busy[core] += free_at[core] - t0;
+      }
+      continue;
+    }
+    if (chunks_open()) {
+      claim(core, t);
+      continue;
+    }
+    if (next_task <= n) {
+      const double r = release(next_task);
+      if (r > t) {
+        free_at[core] = r;  // idle until the next task is spawned
+        continue;
+      }
+      if (next_task == 0) {
+        hull_core = core;
+        free_at[core] = t + task_cost + chain_serial(0);
+      } else {
+        free_at[core] = t + task_cost + step.tasks_s[next_task - 1];
+      }
+      busy[core] += free_at[core] - t;
+      ++next_task;
+      continue;
+    }
+    if (hull_core >= 0 && !chain_done) {
+      // No line task left: serve the chain until it ends (HelpWhileActive), waiting for its next move.
+      free_at[core] = std::max(t, free_at[hull_core]);
+      continue;
+    }
+    retired[core] = true;  // nothing left to take: done for the step
+  }
+  SimResult r = OverlappedResult(step, o, makespan, busy);
+  double chain_cp = o.per_spawn_s + task_cost + step.chain_tail_s;
+  int chunks = 0;
+  for (const StepProfile::Phase& st : step.chain) {
+    chain_cp += st.serial_before_s;
+    chunks += static_cast<int>(st.cost_s.size());
+    if (!st.cost_s.empty()) chain_cp += o.per_index_s + *std::max_element(st.cost_s.begin(), st.cost_s.end());
+  }
+  const double heaviest =
+      n > 0 ? 2 * o.per_spawn_s + task_cost + *std::max_element(step.tasks_s.begin(), step.tasks_s.end()) : 0.0;
+  r.critical_path_s = o.per_phase_s + std::max(chain_cp, heaviest) + step.serial_after_s;
+  r.loss_serial_s = r.serial_part_s * (1.0 - 1.0 / P);
+  r.loss_overhead_s = o.per_phase_s + ((n + 1) * (o.per_spawn_s + task_cost) + chunks * o.per_index_s) / P;
   r.loss_idle_s = r.makespan_s - r.serial_runner_s / P - r.loss_serial_s - r.loss_overhead_s;
   r.speedup = r.makespan_s > 0.0 ? r.serial_runner_s / r.makespan_s : 0.0;
   r.efficiency = r.speedup / P;

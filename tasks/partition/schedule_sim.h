@@ -121,6 +121,25 @@ struct OverlappedStep {
 };
 SimResult SimulateOverlappedStep(const OverlappedStep& step, const SimConfig& config);
 
+// The same step as the engine runs it (docs/performance.md §33): the pipelined weak coupling on a
+// runner whose nested phase is served first (tasks/graph/help_first_phase.h). Core 0 spawns the
+// hull's task (task 0) and then the n line tasks, per_spawn each, and joins the work; the cores
+// take the tasks in spawn order (greedy, as kPerIndex). The core that takes task 0 (the hull core)
+// runs the whole chain: a stage's serial part, then it publishes the stage's chunks (no spawn) and
+// claims them one after another itself; every other core, whenever it becomes free, first claims
+// a published chunk if one is left and only then takes the next line task (HelpFirstPhase::Help at
+// a task's start); once every chunk is claimed the hull core waits for the last one to end, then
+// runs the next serial part; after the tail it takes line tasks like the others. A chunk costs
+// per_index + its cost (a claim, no task), a task per_task + per_index + its cost. A core that
+// finds no line task left serves the chain (HelpFirstPhase::HelpWhileActive: it claims each
+// stage's chunks as they are published) until the chain ends, and is then done for the step.
+// serial_after_s follows the phase; one per_phase. T₁ as SimulateOverlappedStep's; the
+// losses split the same way (the hull core's waits are idle). critical_path_s: per_phase + the
+// longer of (one spawn, task 0's cost, every serial part and each stage's heaviest chunk with its
+// per_index, the tail) and (two spawns and the heaviest task) + serial_after_s.
+// tasks_s is in spawn order (index order for GraphRunner).
+SimResult SimulateHelpFirstStep(const OverlappedStep& step, const SimConfig& config);
+
 // The overlapped step from a recorded one: every phase whose size is not `tasks` becomes a chain
 // stage (with its serial_before_s), the first phase of size `tasks` gives the independent tasks and
 // its serial_before_s becomes the chain's tail (the hull's last serial work before the lines), and
