@@ -37,6 +37,7 @@
 #include <string>
 #include <vector>
 
+#include "bench/support/schedule_recording.h"
 #include "bench/support/taut_spread.h"
 #include "engine/coupling/floating_system.h"
 #include "engine/io/scenario_loader.h"
@@ -52,7 +53,11 @@ namespace {
 using namespace fps;
 using Clock = std::chrono::steady_clock;
 
-constexpr double kDt = 0.01;
+constexpr double kDt = bench::kScheduleDt;  // the recording helpers' step (schedule_recording.h)
+using bench::MedianOf;
+using bench::PredictScenario;
+using bench::RecordSteps;
+using bench::WakeSeconds;
 
 const char* CouplingLabel(engine::CouplingKind k) {
   switch (k) {
@@ -100,12 +105,6 @@ RunnerUnderTest MakeRunner(int id, int lines, int threads) {
 const char* RunnerLabel(int id) {
   static const char* names[] = {"graph", "per_index", "static_blocks", "round_robin", "lpt", "graph+recorder"};
   return names[std::clamp(id, 0, 5)];
-}
-
-double MedianOf(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
-  return v[v.size() / 2];
 }
 
 void BM_RunnerVsSerial(benchmark::State& state) {
@@ -216,29 +215,6 @@ double ForkJoinLatency2(int reps, double* both) {
   return lat[lat.size() / 2];
 }
 
-// Records `steps` steps of the system on `rec` (BeginStep/EndStep around each); the wall time of
-// each step by the driver's clock.
-std::vector<double> RecordSteps(engine::FloatingSystem* sys, tasks::TaskRecorder* rec, int steps) {
-  std::vector<double> wall;
-  for (int k = 0; k < steps; ++k) {
-    const auto t0 = Clock::now();
-    rec->BeginStep();
-    sys->Step(kDt);
-    rec->EndStep();
-    wall.push_back(Seconds(t0, Clock::now()));
-  }
-  return wall;
-}
-
-// The wake-up part of a phase's fork/join on P >= 2 cores. On this loaded 2-vCPU machine the second
-// thread seldom takes part in time (ForkJoinLatency2 reports how seldom), so its latency cannot be
-// measured reliably here; the predictions use DESIGN.md §3's measured ≈ 6 µs per fan-out/fan-in
-// unless FPS_SCHEDULE_WAKE_US says otherwise (bench/README.md shows the sensitivity).
-double WakeSeconds() {
-  const char* w = std::getenv("FPS_SCHEDULE_WAKE_US");
-  return (w != nullptr && *w != '\0' ? std::atof(w) : 6.0) * 1e-6;
-}
-
 // The case study's hull members (MorisonHull) run three of their four evaluations per WkC step as a
 // parallel phase of FloatingSystem::kHullStripChunks chunks (the recorded profile has them: the
 // phases whose size is not the number of lines); the first stage's runs inside the previous step's
@@ -269,19 +245,6 @@ tasks::StepProfile HullOverlappedWhatIf(const tasks::StepProfile& typical, int l
   }
   p.serial_after_s += carry;
   return p;
-}
-
-// The system of BM_SchedulePredict: 0 the taut spread, 1 the case study's model of n lines, 2 the
-// same with the pipelined weak coupling (one phase a step, the hull's RK4 in line 0's task).
-engine::Scenario PredictScenario(int n, engine::CouplingKind kind, int system) {
-  if (system == 0) return bench::TautSpreadScenario(n, kind);
-  const char* d = std::getenv("FPS_CASE_STUDY_DIR");
-  const std::string dir = d != nullptr && *d != '\0' ? std::string(d) : std::string("scenarios/case_study");
-  engine::Scenario sc = engine::LoadScenarioFile(dir + "/semisub_" + std::to_string(n) + ".yaml");
-  sc.analysis.coupling.kind = kind;
-  sc.analysis.coupling.pipelined = system == 2;  // docs/performance.md §28
-  sc.analysis.dt_s = kDt;
-  return sc;
 }
 
 const char* SystemLabel(int system) {
@@ -350,23 +313,9 @@ void BM_SchedulePredict(benchmark::State& state) {
       wall2 = RecordSteps(&sys2, &rec2, kSteps);
     }
 
-    // In situ at one thread, per phase: graph = base + n spawns, static runner = base + 1 spawn
-    // (one group node); the gaps between tasks: graph = dispatch + per index, static = per index.
-    tasks::SimOverheads o;
-    o.per_index_s = std::max(0.0, static_in_situ.per_index_s);
-    o.per_task_s = std::max(0.0, graph_in_situ.per_index_s - static_in_situ.per_index_s);
-    // The medians are those of the most common phase: its tasks are the spawns (the case study's WkC
-    // step has four hull-strip phases of 16 chunks per line phase of n).
-    std::vector<double> sizes;
-    for (const tasks::StepProfile& sp : prof)
-      for (const auto& ph : sp.phases) sizes.push_back(static_cast<double>(ph.cost_s.size()));
-    const int n_phase = sizes.empty() ? n : static_cast<int>(MedianOf(sizes));
-    o.per_spawn_s = n_phase > 1
-                        ? std::max(0.0, (graph_in_situ.per_phase_s - static_in_situ.per_phase_s) / (n_phase - 1))
-                        : 0.0;
-    const double base1 = std::max(0.0, static_in_situ.per_phase_s - o.per_spawn_s);  // trigger + join
+    double base1 = 0.0;
+    const tasks::SimOverheads o = bench::FitOverheads(graph_in_situ, static_in_situ, prof, n, &base1);
     const double wake = WakeSeconds();
-    o.per_phase_s = base1 + wake;  // P >= 2: plus waking the workers
     int typical_of = 0;
     const tasks::StepProfile typical = tasks::TypicalStep(prof, &typical_of);
 

@@ -1,0 +1,190 @@
+// BM_WavefrontPredict (issue 7; docs/performance.md §32): is the 16-core target (E >= 85 % for the
+// 63-line case study) reachable by a BARRIER-FREE schedule of the pipelined weak coupling?
+//
+// Records the CLASSIC case study (scenarios/case_study/semisub_63.yaml, WkC, Δt = 0.01 s: run from
+// the source tree or set FPS_CASE_STUDY_DIR) as BM_SchedulePredict's system 1 does (20 warm steps,
+// 40 recorded on GraphRunner(63, 1) under the TaskRecorder, 20 on the static runner; overheads fitted
+// in situ, 6 µs wake-up per phase unless FPS_SCHEDULE_WAKE_US: bench/support/schedule_recording.h),
+// takes the typical step and builds the pipelined step from it with tasks::OverlapChain: the hull's
+// recorded phases as the chain, the line phase's tasks as the lines, the step's last serial part as
+// the reduction R. The pipelined case study as built (§28, system 2) runs the hull's RK4 inside line
+// 0's task on a serial runner, so its members' chunks are not phases of the recording; the classic
+// recording has them, as for §27's what-if. Then, for P = 1..128:
+//   barrier_per_index, barrier_lpt_order: §27's what-if (SimulateOverlappedStep, one phase a step;
+//     the lines spawned in index order / heaviest first), for reference;
+//   wavefront_<rule>: tasks::SimulateWavefront over K = 40 steps, one per_phase for the 40, under
+//     each priority rule (wavefront_sim.h);
+//   wavefront_<rule>_nowake: the same without the assumed wake-up (its one per_phase is negligible
+//     over 40 steps anyway; shows that).
+// Writes wavefront_wkc_63_case_study.csv in $FPS_SCHEDULE_CSV_DIR (default: the working directory),
+// every time per STEP (the K-step makespan / K). Counters: E(16), E(32) of the best wavefront rule
+// and of the barrier's LPT order, the per-step critical path of the wavefront.
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <exception>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "bench/support/schedule_recording.h"
+#include "tasks/partition/schedule_sim.h"
+#include "tasks/partition/wavefront_sim.h"
+
+namespace {
+
+using namespace fps;
+
+std::string CsvDir() {
+  const char* d = std::getenv("FPS_SCHEDULE_CSV_DIR");
+  return d != nullptr && *d != '\0' ? std::string(d) : std::string(".");
+}
+
+void BM_WavefrontPredict(benchmark::State& state) {
+  constexpr int n = 63, kWarm = 20, kSteps = 40, K = 40;
+  engine::Scenario scenario;
+  try {
+    scenario = bench::PredictScenario(n, engine::CouplingKind::kWkc, 1);
+  } catch (const std::exception& e) {
+    state.SkipWithError((std::string("cannot load the case study (run from the source tree or set "
+                                     "FPS_CASE_STUDY_DIR): ") + e.what()).c_str());
+    for (auto _ : state) {
+    }
+    return;
+  }
+  for (auto _ : state) {
+    const bench::TypicalRecording rec = bench::RecordTypicalStep(scenario, n, kWarm, kSteps);
+    const tasks::OverlappedStep step = tasks::OverlapChain(rec.typical, n);
+    tasks::OverlappedStep step_lpt = step;  // §27's LPT order: the lines spawned heaviest first
+    std::sort(step_lpt.tasks_s.begin(), step_lpt.tasks_s.end(), std::greater<double>());
+
+    const std::string path = CsvDir() + "/wavefront_wkc_63_case_study.csv";
+    std::FILE* f = std::fopen(path.c_str(), "w");
+    if (f == nullptr) {
+      state.SkipWithError(("cannot write " + path).c_str());
+      return;
+    }
+    std::fprintf(f,
+                 "variant,cores,steps,step_us,serial_runner_us,speedup,efficiency,critical_path_us,work_bound_us,"
+                 "loss_serial_us,loss_overhead_us,loss_idle_us,per_phase_ns,per_spawn_ns,per_task_ns,per_index_ns\n");
+    struct Variant {
+      std::string name;
+      bool wavefront;
+      tasks::WavefrontPriority rule;
+      bool lpt_order;  // barrier: step_lpt
+      bool nowake;
+      bool nospawn = false;  // diagnosis: the fan-out free (per_spawn = 0)
+      int after_line = -1;   // WavefrontConfig::chain_after_line
+      bool barrier = false;  // the wavefront simulator with a barrier per step
+      bool split = false;    // step_split: the acceptance moved from line 0 into the chain
+    };
+    std::vector<Variant> variants = {{"barrier_per_index", false, tasks::WavefrontPriority::kChainFirstIndex, false, false},
+                                     {"barrier_lpt_order", false, tasks::WavefrontPriority::kChainFirstIndex, true, false}};
+    const tasks::WavefrontPriority rules[] = {tasks::WavefrontPriority::kChainFirstIndex, tasks::WavefrontPriority::kChainFirstLpt,
+                                              tasks::WavefrontPriority::kStepFirstLpt, tasks::WavefrontPriority::kFifo};
+    for (tasks::WavefrontPriority r : rules) {
+      variants.push_back({std::string("wavefront_") + tasks::WavefrontPriorityName(r), true, r, false, false});
+      variants.push_back({std::string("wavefront_") + tasks::WavefrontPriorityName(r) + "_nowake", true, r, false, true});
+    }
+    variants.push_back({"wavefront_chain_first_lpt_nospawn", true, tasks::WavefrontPriority::kChainFirstLpt, false, false, true});
+    // The hull's acceptance of s_{n+1} (radiation memory) runs in line 0's task in this recording;
+    // H(n) needs it. Conservative: H(n) waits for all of L(0, n). Split (an estimate): the
+    // acceptance costs what line 0's task has above the median line; that part moves into the
+    // chain's first serial part, line 0 keeps the median.
+    for (tasks::WavefrontPriority r : {tasks::WavefrontPriority::kChainFirstLpt, tasks::WavefrontPriority::kStepFirstLpt})
+      variants.push_back({std::string("wavefront_") + tasks::WavefrontPriorityName(r) + "_after_line0", true, r, false,
+                          false, false, 0});
+    variants.push_back({"wavefront_chain_first_lpt_accept_split", true, tasks::WavefrontPriority::kChainFirstLpt, false,
+                        false, false});
+    variants.back().split = true;
+    variants.push_back({"barrier_lpt_order_after_line0", true, tasks::WavefrontPriority::kChainFirstLpt, false, false,
+                        false, 0});
+    variants.back().barrier = true;
+    tasks::OverlappedStep step_split = step;
+    {
+      std::vector<double> sorted = step.tasks_s;
+      std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
+      const double accept = std::max(0.0, step.tasks_s[0] - sorted[sorted.size() / 2]);
+      step_split.tasks_s[0] -= accept;
+      if (step_split.chain.empty()) step_split.chain_tail_s += accept;
+      else step_split.chain[0].serial_before_s += accept;
+      state.counters["accept_split_us"] = 1e6 * accept;
+    }
+    double best_e16 = 0.0, best_e32 = 0.0, barrier_e16 = 0.0, barrier_e32 = 0.0, cp_step = 0.0;
+    for (const Variant& v : variants) {
+      for (int P = 1; P <= 128; P += P < 32 ? 1 : P < 64 ? 8 : 32) {
+        tasks::SimOverheads o = rec.overheads;
+        if (P == 1 || v.nowake) o.per_phase_s = rec.base1;  // no second thread to wake
+        if (v.nospawn) o.per_spawn_s = 0.0;
+        tasks::SimResult r;
+        int steps = 1;
+        if (v.wavefront) {
+          tasks::WavefrontConfig c;
+          c.cores = P;
+          c.overheads = o;
+          c.priority = v.rule;
+          c.chain_after_line = v.after_line;
+          c.barrier_per_step = v.barrier;
+          r = tasks::SimulateWavefront(v.split ? step_split : step, K, c);
+          steps = K;
+        } else {
+          tasks::SimConfig c;
+          c.strategy = tasks::Strategy::kPerIndex;
+          c.cores = P;
+          c.overheads = o;
+          r = tasks::SimulateOverlappedStep(v.lpt_order ? step_lpt : step, c);
+        }
+        const double u = 1e6 / steps;  // per step, µs
+        std::fprintf(f, "%s,%d,%d,%.3f,%.3f,%.4f,%.4f,%.3f,%.3f,%.3f,%.3f,%.3f,%.0f,%.0f,%.0f,%.0f\n", v.name.c_str(), P,
+                     steps, u * r.makespan_s, u * r.serial_runner_s, r.speedup, r.efficiency, u * r.critical_path_s,
+                     u * r.work_bound_s, u * r.loss_serial_s, u * r.loss_overhead_s, u * r.loss_idle_s,
+                     1e9 * o.per_phase_s, 1e9 * o.per_spawn_s, 1e9 * o.per_task_s, 1e9 * o.per_index_s);
+        const bool main_rule = v.wavefront && !v.nowake && !v.nospawn && !v.barrier && !v.split && v.after_line < 0;
+        if (main_rule && P == 16 && r.efficiency > best_e16) {
+          best_e16 = r.efficiency;
+          cp_step = u * r.critical_path_s;
+        }
+        if (main_rule && P == 32) best_e32 = std::max(best_e32, r.efficiency);
+        if (v.lpt_order && P == 16) barrier_e16 = r.efficiency;
+        if (v.lpt_order && P == 32) barrier_e32 = r.efficiency;
+      }
+    }
+    std::fclose(f);
+    state.counters["wavefront_E16_pct"] = 100 * best_e16;
+    state.counters["wavefront_E32_pct"] = 100 * best_e32;
+    state.counters["barrier_lpt_E16_pct"] = 100 * barrier_e16;
+    state.counters["barrier_lpt_E32_pct"] = 100 * barrier_e32;
+    state.counters["wavefront_cp_step_us"] = cp_step;
+    state.counters["serial_runner_step_us"] = 1e6 * step.SerialRunnerSeconds();
+    state.counters["typical_of_steps"] = rec.typical_of;
+    // The parts of the per-step cycles (§32), with their overheads: the chain H(n) (its parts, per
+    // stage the heaviest chunk, one spawn per stage with chunks), the heaviest line, the reduction,
+    // and the fan-out of the L(., n+1) that H(n)'s tail readies (n spawns on one core).
+    const tasks::SimOverheads& o = rec.overheads;
+    const double tc = o.per_task_s + o.per_index_s;
+    double chain = tc + step.chain_tail_s;
+    for (const tasks::StepProfile::Phase& st : step.chain) {
+      chain += tc + st.serial_before_s;
+      if (!st.cost_s.empty()) chain += o.per_spawn_s + tc + *std::max_element(st.cost_s.begin(), st.cost_s.end());
+    }
+    state.counters["chain_us"] = 1e6 * chain;
+    state.counters["heaviest_line_us"] = 1e6 * (o.per_spawn_s + tc + *std::max_element(step.tasks_s.begin(), step.tasks_s.end()));
+    state.counters["reduction_us"] = 1e6 * (tc + step.serial_after_s);
+    state.counters["fanout_us"] = 1e6 * n * o.per_spawn_s;
+    double lines = 0.0;
+    for (double c : step.tasks_s) lines += c;
+    state.counters["lines_work_us"] = 1e6 * lines;
+    // Which line is the heaviest, and by how much (the wavefront's per-step bound at many cores).
+    std::vector<double> sorted = step.tasks_s;
+    std::sort(sorted.begin(), sorted.end(), std::greater<double>());
+    state.counters["heaviest_line_index"] =
+        static_cast<double>(std::max_element(step.tasks_s.begin(), step.tasks_s.end()) - step.tasks_s.begin());
+    state.counters["second_line_us"] = 1e6 * sorted[1];
+    state.counters["median_line_us"] = 1e6 * sorted[sorted.size() / 2];
+    state.SetLabel(path);
+  }
+}
+BENCHMARK(BM_WavefrontPredict)->Unit(benchmark::kMillisecond)->Iterations(1);
+
+}  // namespace
