@@ -18,6 +18,7 @@
 #include "engine/io/scenario_loader.h"
 #include "tasks/graph/graph_runner.h"
 #include "tasks/graph/help_first_phase.h"
+#include "tasks/observe/chrome_trace_writer.h"
 #include "tasks/observe/task_recorder.h"
 #include "tasks/partition/partitioned_runner.h"
 #include "tasks/partition/recorded_profile.h"
@@ -184,6 +185,32 @@ TEST(HelpFirstPhase, TheRecorderKeepsNestedPhasesWithTheirOuterPhase) {
   EXPECT_GE(step.serial_after_s, 0.0);
   EXPECT_LE(step.serial_after_s, 1e-9 * static_cast<double>(rec.step(0)->end_ns - rec.step(0)->begin_ns -
                                                             (ph.end_ns - ph.begin_ns)) + 1e-12);
+}
+
+TEST(HelpFirstPhase, TheChromeTraceShowsEveryNestedChunk) {
+  const std::string path = ::testing::TempDir() + "/help_first_trace.json";
+  {
+    tasks::GraphRunner graph(4, 2);
+    tasks::TaskRecorder rec(&graph, 4, 4);  // a ring of 4 phases: the flushes before overwriting run
+    tasks::ChromeTraceWriter trace(path);
+    rec.AttachTrace(&trace);
+    for (int p = 0; p < 10; ++p)
+      rec.ForEach(4, [&](int i) {
+        if (i == 0) rec.Nested()->ForEach(3, [](int) {});
+      });
+    trace.Flush(rec);
+    EXPECT_EQ(trace.lost_phases(), 0);
+  }
+  std::FILE* f = std::fopen(path.c_str(), "r");
+  ASSERT_NE(f, nullptr);
+  std::string text;
+  char buf[4096];
+  for (std::size_t got; (got = std::fread(buf, 1, sizeof buf, f)) > 0;) text.append(buf, got);
+  std::fclose(f);
+  int nested = 0;
+  for (std::size_t at = 0; (at = text.find("\"cat\":\"nested\"", at)) != std::string::npos; ++at) ++nested;
+  EXPECT_EQ(nested, 10 * 3);
+  EXPECT_EQ(text.substr(text.size() - 3), "]}\n");
 }
 
 // The hull track of the 8-line case study, pipelined, over `steps` steps.

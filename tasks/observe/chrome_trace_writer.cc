@@ -125,6 +125,27 @@ void ChromeTraceWriter::Flush(const TaskRecorder& rec) {
                  static_cast<long long>(p.step), p.n, p.state == PhaseState::kFailed ? "true" : "false");
   }
   next_phase_ = seq;
+  // Nested phases finished since the last flush (one that overran the ring is lost: counted with
+  // the phases), up to the first still running or belonging to an outer phase not yet written.
+  const std::int64_t first_nested = std::max(next_nested_, rec.oldest_nested());
+  lost_ += first_nested - next_nested_;
+  std::int64_t q = first_nested;
+  for (; q < rec.nested_started(); ++q) {
+    const NestedPhaseRecord& np = *rec.nested_phase(q);
+    if (np.state == PhaseState::kRunning || np.outer_phase >= next_phase_) break;
+    const std::span<const TaskEvent> ev = rec.nested_events(q);
+    for (int i = 0; i < np.n; ++i) {
+      const TaskEvent& e = ev[i];
+      if (!e.done()) continue;
+      BeginEvent();
+      std::fprintf(file_,
+                   "{\"name\":\"nested %d\",\"cat\":\"nested\",\"ph\":\"X\",\"ts\":%.3f,\"dur\":%.3f,\"pid\":%d,"
+                   "\"tid\":%d,\"args\":{\"outer_phase\":%lld,\"nested\":%lld,\"index\":%d}}",
+                   i, Us(e.start_ns), Us(e.duration_ns()), pid_, e.slot, static_cast<long long>(np.outer_phase),
+                   static_cast<long long>(np.seq), i);
+    }
+  }
+  next_nested_ = q;
   std::int64_t s = std::max(next_step_, rec.oldest_step());
   for (; s < rec.steps_started(); ++s) {
     const StepRecord& st = *rec.step(s);

@@ -8,6 +8,9 @@
 // One complete ("ph":"X") event per task — name = phase label + " " + index, tid = the thread slot
 // that ran it, ts/dur in µs (ns resolution) on the recorder's clock — plus one per phase (the ForEach
 // call, on its own row "phases") and one per step (row "steps"), and "M" metadata naming the rows.
+// Nested phases (TaskRecorder::Nested, docs/performance.md §33): one event per chunk, name "nested
+// <k>" (k its index), "cat":"nested", on the row of the slot that ran it, args outer phase and
+// nested seq; they nest inside the outer task that ran them, or sit beside it on the other slots.
 //
 // Streaming and what a cut run leaves: Flush() appends every phase and step the recorder finished
 // since the last flush, then writes the closing "]}" and fflush()es; the next Flush() overwrites that
@@ -57,6 +60,7 @@ class ChromeTraceWriter {
   long tail_ = 0;  // offset of the closing "]}" that the next flush overwrites
   bool first_ = true;
   std::int64_t next_phase_ = 0, next_step_ = 0, events_ = 0, lost_ = 0;
+  std::int64_t next_nested_ = 0;  // first nested phase not yet written
   static constexpr int kMaxNamedSlots = 1024;
   bool slot_named_[kMaxNamedSlots] = {};
 };
