@@ -401,6 +401,22 @@ TEST(RadiationMemory, StageInterpolationOfTheHistory) {
   EXPECT_NEAR(mem.MemoryLoad(zero, 1.5)(0), -0.5 * (2.0 * 2.0 + 3.0), kRoundOff);
 }
 
+// A kernel of lags 0..n_last with entries f(i, j, n), the port-starboard cross terms exact zeros
+// unless coupled.
+template <class F>
+RetardationKernel TestKernel(double dt, int n_last, bool coupled, F f) {
+  RetardationKernel k;
+  k.dt_s = dt;
+  for (int n = 0; n <= n_last; ++n) {
+    Mat6 m = Mat6::Zero();
+    for (int i = 0; i < 6; ++i)
+      for (int j = 0; j < 6; ++j)
+        if (i % 2 == j % 2 || coupled) m(i, j) = f(i, j, n);
+    k.k.push_back(m);
+  }
+  return k;
+}
+
 // The memory load against the trapezoid sum written out directly from the velocities the test fed in
 // (class comment: -dt [½ K_0 u_0 + Σ_{n=1}^{N} w_n K_n u_n], u_n = c h_{n-1} + (1 - c) h_n), for a
 // port-starboard decoupled kernel (the sums skip the cross products) and a fully coupled one (the
@@ -412,15 +428,9 @@ TEST(RadiationMemory, DecoupledAndDenseSumsAreTheConvolution) {
   const double dt = 0.25;
   const int n_last = 7;
   for (bool coupled : {false, true}) {
-    RetardationKernel k;
-    k.dt_s = dt;
-    for (int n = 0; n <= n_last; ++n) {
-      Mat6 m = Mat6::Zero();
-      for (int i = 0; i < 6; ++i)
-        for (int j = 0; j < 6; ++j)
-          if (i % 2 == j % 2 || coupled) m(i, j) = std::sin(1.0 + 0.7 * i + 1.3 * j + 0.37 * n) / (1.0 + n);
-      k.k.push_back(m);
-    }
+    const RetardationKernel k = TestKernel(dt, n_last, coupled, [](int i, int j, int n) {
+      return std::sin(1.0 + 0.7 * i + 1.3 * j + 0.37 * n) / (1.0 + n);
+    });
     RadiationMemory mem(k, Mat6::Zero(), Vec3::Zero());
     EXPECT_EQ(mem.decoupled(), !coupled);
     std::vector<Vec6> h;  // h[m] = velocity accepted at t = m dt (at rest before t = 0)
@@ -465,15 +475,9 @@ TEST(RadiationMemory, AcceptInPartsIsAcceptStepAndTheConvolution) {
   const double dt = 0.1;
   const int n_last = 53;  // 8 blocks of 6-7 lags
   for (bool coupled : {false, true}) {
-    RetardationKernel k;
-    k.dt_s = dt;
-    for (int n = 0; n <= n_last; ++n) {
-      Mat6 m = Mat6::Zero();
-      for (int i = 0; i < 6; ++i)
-        for (int j = 0; j < 6; ++j)
-          if (i % 2 == j % 2 || coupled) m(i, j) = std::cos(0.4 + 1.1 * i - 0.6 * j + 0.21 * n) / (1.0 + 0.3 * n);
-      k.k.push_back(m);
-    }
+    const RetardationKernel k = TestKernel(dt, n_last, coupled, [](int i, int j, int n) {
+      return std::cos(0.4 + 1.1 * i - 0.6 * j + 0.21 * n) / (1.0 + 0.3 * n);
+    });
     RadiationMemory whole(k, Mat6::Zero(), Vec3::Zero()), parts(k, Mat6::Zero(), Vec3::Zero());
     std::vector<Vec6> h;
     RigidBodyState s;
