@@ -810,6 +810,16 @@ void StrongCoupling::Solve(double* rhs) {
     }
     LineSolver& L = *lines_[i];
     const int n = L.num_dofs();
+    if (!L.top_free() && L.tangent_mode() != LineSolver::TangentMode::kLu) {
+      // The line's rows swept in place in rhs, the zero top block in a local (the split sweeps of
+      // BlockTridiagonalLdlt<3>): the same operations on the same numbers as through ext_, without
+      // its copy in and out (258 M of 15 s of the case study, docs §31). The back sweep below
+      // reads rhs's line rows as this sweep left them.
+      Vec3 top = Vec3::Zero();
+      L.ldlt().ForwardSubstitute(rhs + offset_[i], top.data());
+      g_[i] = T_[i].transpose() * top;
+      return;
+    }
     e.head(n) = Eigen::Map<const Eigen::VectorXd>(rhs + offset_[i], n);
     if (!L.top_free()) e.tail<3>().setZero();
     if (L.tangent_mode() == LineSolver::TangentMode::kLu)
@@ -845,6 +855,11 @@ void StrongCoupling::Solve(double* rhs) {
     }
     LineSolver& L = *lines_[i];
     const int n = L.num_dofs();
+    if (!L.top_free() && L.tangent_mode() != LineSolver::TangentMode::kLu) {  // in place, as above
+      const Vec3 top = T_[i] * dq;
+      L.ldlt().BackSubstituteFromLast(rhs + offset_[i], top.data());
+      return;
+    }
     if (L.top_free())
       e.tail<3>() = P_[i] * (e.tail<3>() + k_w_[i] * (T_[i] * dq));
     else

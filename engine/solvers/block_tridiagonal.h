@@ -73,6 +73,10 @@
 #include <limits>
 #include <vector>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #include "engine/core/error.h"
 
 namespace fps::engine {
@@ -437,6 +441,7 @@ class BlockTridiagonalLdlt {
   void Reserve(int num_blocks) {
     d_inv_.reserve(num_blocks);
     l_.reserve(num_blocks);
+    lt_.reserve(num_blocks);
   }
 
   // Same contract as BlockTridiagonalLu::Factorize.
@@ -446,6 +451,7 @@ class BlockTridiagonalLdlt {
     FPS_DEMAND(static_cast<int>(a.lower.size()) == n - 1, "n=" << n << " lower=" << a.lower.size());
     d_inv_.resize(n);
     l_.resize(n - 1);
+    if constexpr (B == 3) lt_.resize(n - 1);
     n_ = n;
     failed_block_ = -1;
 
@@ -458,6 +464,10 @@ class BlockTridiagonalLdlt {
           failed_block_ = i;
           return false;
         }
+        // L_i^T, for the back sweep's row pairs (BackSubstituteFromLast): 9 copies per block here
+        // against ~3 loads saved per block in each of the ~8.5 back sweeps per factorisation of the
+        // case study (150 444 sweeps, 17 791 factorisations in 15 s, docs/performance.md §31).
+        lt_[i] = l_[i].transpose();
       }
       last_pivot_ = pivot;
     } else {
@@ -493,23 +503,60 @@ class BlockTridiagonalLdlt {
   // L y = b in place; afterwards the last block holds g = b_n - A_nI A_II^{-1} b_I.
   void ForwardSubstitute(double* b) const {
     if constexpr (B == 3) {
-      // y in registers, (b - l0 y0) - (l1 y1 + l2 y2), as in BlockTridiagonalLu::ForwardSubstitute.
-      double y0 = b[0], y1 = b[1], y2 = b[2];
-      for (int i = 0; i + 1 < n_; ++i) {
-        const double* l = l_[i].data();  // column-major: L_i(r,c) = l[r + 3c]
-        double* bn = b + 3 * (i + 1);
-        const double n0 = (bn[0] - l[0] * y0) - (l[3] * y1 + l[6] * y2);
-        const double n1 = (bn[1] - l[1] * y0) - (l[4] * y1 + l[7] * y2);
-        const double n2 = (bn[2] - l[2] * y0) - (l[5] * y1 + l[8] * y2);
-        y0 = bn[0] = n0;
-        y1 = bn[1] = n1;
-        y2 = bn[2] = n2;
-      }
+      ForwardSubstitute(b, b + 3 * (n_ - 1));
     } else {
       for (int i = 0; i + 1 < n_; ++i) {
         Eigen::Map<Vec>(b + B * (i + 1)).noalias() -= l_[i] * Eigen::Map<const Vec>(b + B * i);
       }
     }
+  }
+
+  // B = 3: the same sweep with the last block apart from the others: interior = blocks 0..n-2
+  // (3 (n-1) doubles), last = block n-1 (3 doubles), so that strong coupling sweeps a line's rows in
+  // the system's right-hand side in place, its top block in a local (StrongCoupling::Solve; the copy
+  // in and out of a work vector was 258 M instructions of 15 s of the case study, docs §31).
+  //
+  // y in registers, (b - l0 y0) - (l1 y1 + l2 y2) with l_k = column k of L_i. With SSE2, rows 0 and 1
+  // run in the two lanes of one register (l_k's rows 0 and 1 are adjacent, column-major) and row 2 as
+  // a scalar: each lane performs row r's operations in the scalar code's order (products, then the
+  // same two subtractions and one addition), and -ffp-contract=off keeps them unfused, so the bits
+  // are those of the scalar loop (the #else branch; tests/stc_condensed_solve_test.cc compares both).
+  void ForwardSubstitute(double* interior, double* last) const {
+    static_assert(B == 3, "the split sweep is written for B = 3");
+    if (n_ == 1) return;  // g = b_0
+#if defined(__SSE2__)
+    // The factors' pointer and n_ in locals, the last block peeled: the stores through __m128d
+    // (a may_alias type) otherwise make the compiler reload both every block (30 instructions a
+    // block; 38 with the reloads, against the scalar loop's 37, docs §31).
+    const Block* const lf = l_.data();
+    const int n = n_;
+    __m128d y01 = _mm_loadu_pd(interior);
+    double y2 = interior[2];
+    auto step = [&](const double* l, double* bn) {  // column-major: L_i(r,c) = l[r + 3c]
+      const __m128d y0v = _mm_unpacklo_pd(y01, y01), y1v = _mm_unpackhi_pd(y01, y01), y2v = _mm_set1_pd(y2);
+      const __m128d p0 = _mm_mul_pd(_mm_loadu_pd(l), y0v);
+      const __m128d p12 = _mm_add_pd(_mm_mul_pd(_mm_loadu_pd(l + 3), y1v), _mm_mul_pd(_mm_loadu_pd(l + 6), y2v));
+      const double q2 = l[5] * _mm_cvtsd_f64(y1v) + l[8] * y2;
+      const double n2 = (bn[2] - l[2] * _mm_cvtsd_f64(y0v)) - q2;
+      y01 = _mm_sub_pd(_mm_sub_pd(_mm_loadu_pd(bn), p0), p12);
+      _mm_storeu_pd(bn, y01);
+      y2 = bn[2] = n2;
+    };
+    for (int i = 0; i + 2 < n; ++i) step(lf[i].data(), interior + 3 * (i + 1));
+    step(lf[n - 2].data(), last);
+#else
+    double y0 = interior[0], y1 = interior[1], y2 = interior[2];
+    for (int i = 0; i + 1 < n_; ++i) {
+      const double* l = l_[i].data();  // column-major: L_i(r,c) = l[r + 3c]
+      double* bn = i + 2 < n_ ? interior + 3 * (i + 1) : last;
+      const double n0 = (bn[0] - l[0] * y0) - (l[3] * y1 + l[6] * y2);
+      const double n1 = (bn[1] - l[1] * y0) - (l[4] * y1 + l[7] * y2);
+      const double n2 = (bn[2] - l[2] * y0) - (l[5] * y1 + l[8] * y2);
+      y0 = bn[0] = n0;
+      y1 = bn[1] = n1;
+      y2 = bn[2] = n2;
+    }
+#endif
   }
 
   void BackSubstitute(double* b) const {
@@ -522,25 +569,7 @@ class BlockTridiagonalLdlt {
   // D x = y - L^T x_{next} in place for blocks 0..n-2, the last block already holding x_{n-1}.
   void BackSubstituteFromLast(double* b) const {
     if constexpr (B == 3) {
-      // x in registers; D_i^{-1} y_i does not depend on x_{i+1}, so only L_i^T x_{i+1} is on the
-      // chain from block to block: x_i = z - (l0 x0 + l1 x1 + l2 x2), l_k = row k of L_i.
-      const double* last = b + 3 * (n_ - 1);
-      double x0 = last[0], x1 = last[1], x2 = last[2];
-      for (int i = n_ - 2; i >= 0; --i) {
-        const double* d = d_inv_[i].data();
-        const double* l = l_[i].data();  // L_i^T(r,c) = L_i(c,r) = l[c + 3r]
-        double* bi = b + 3 * i;
-        const double y0 = bi[0], y1 = bi[1], y2 = bi[2];
-        const double z0 = d[0] * y0 + d[3] * y1 + d[6] * y2;
-        const double z1 = d[1] * y0 + d[4] * y1 + d[7] * y2;
-        const double z2 = d[2] * y0 + d[5] * y1 + d[8] * y2;
-        const double n0 = z0 - (l[0] * x0 + l[1] * x1 + l[2] * x2);
-        const double n1 = z1 - (l[3] * x0 + l[4] * x1 + l[5] * x2);
-        const double n2 = z2 - (l[6] * x0 + l[7] * x1 + l[8] * x2);
-        x0 = bi[0] = n0;
-        x1 = bi[1] = n1;
-        x2 = bi[2] = n2;
-      }
+      BackSubstituteFromLast(b, b + 3 * (n_ - 1));
     } else {
       for (int i = n_ - 2; i >= 0; --i) {
         Eigen::Map<Vec> bi(b + B * i);
@@ -548,6 +577,61 @@ class BlockTridiagonalLdlt {
         bi.noalias() = z - l_[i].transpose() * Eigen::Map<const Vec>(b + B * (i + 1));
       }
     }
+  }
+
+  // B = 3, the last block apart (see the split ForwardSubstitute): x_{n-1} read from last (not
+  // written), blocks 0..n-2 of interior solved in place.
+  //
+  // x in registers; D_i^{-1} y_i does not depend on x_{i+1}, so only L_i^T x_{i+1} is on the chain
+  // from block to block: x_i = z - (l0 x0 + l1 x1 + l2 x2), z = (d0 y0 + d1 y1) + d2 y2, with l_k =
+  // column k of L_i^T (row k of L_i) and d_k = column k of D_i^{-1}. With SSE2 rows 0 and 1 in two
+  // lanes, row 2 scalar (50 instructions a block against the scalar loop's 59), as in the forward
+  // sweep: each lane is row r's scalar expression, so the same bits. L_i^T is stored (lt_) so that
+  // its columns' rows 0 and 1 are adjacent; the scalar loop
+  // (#else) reads the rows of L_i instead, the same numbers.
+  void BackSubstituteFromLast(double* interior, const double* last) const {
+    static_assert(B == 3, "the split sweep is written for B = 3");
+#if defined(__SSE2__)
+    const Block* const df = d_inv_.data();  // in locals, as in the forward sweep
+    const Block* const tf = lt_.data();
+    __m128d x01 = _mm_loadu_pd(last);
+    double x2 = last[2];
+    for (int i = n_ - 2; i >= 0; --i) {
+      const double* d = df[i].data();  // column-major: D^{-1}(r,c) = d[r + 3c]
+      const double* t = tf[i].data();  // column-major: L_i^T(r,c) = t[r + 3c] = L_i(c,r)
+      double* bi = interior + 3 * i;
+      const __m128d ya = _mm_loadu_pd(bi);
+      const double y2 = bi[2];
+      const __m128d y0v = _mm_unpacklo_pd(ya, ya), y1v = _mm_unpackhi_pd(ya, ya), y2v = _mm_set1_pd(y2);
+      const __m128d z01 = _mm_add_pd(_mm_add_pd(_mm_mul_pd(_mm_loadu_pd(d), y0v), _mm_mul_pd(_mm_loadu_pd(d + 3), y1v)),
+                                     _mm_mul_pd(_mm_loadu_pd(d + 6), y2v));
+      const double z2 = d[2] * _mm_cvtsd_f64(y0v) + d[5] * _mm_cvtsd_f64(y1v) + d[8] * y2;
+      const __m128d x0v = _mm_unpacklo_pd(x01, x01), x1v = _mm_unpackhi_pd(x01, x01), x2v = _mm_set1_pd(x2);
+      const __m128d s01 = _mm_add_pd(_mm_add_pd(_mm_mul_pd(_mm_loadu_pd(t), x0v), _mm_mul_pd(_mm_loadu_pd(t + 3), x1v)),
+                                     _mm_mul_pd(_mm_loadu_pd(t + 6), x2v));
+      const double n2 = z2 - (t[2] * _mm_cvtsd_f64(x0v) + t[5] * _mm_cvtsd_f64(x1v) + t[8] * x2);
+      x01 = _mm_sub_pd(z01, s01);
+      _mm_storeu_pd(bi, x01);
+      x2 = bi[2] = n2;
+    }
+#else
+    double x0 = last[0], x1 = last[1], x2 = last[2];
+    for (int i = n_ - 2; i >= 0; --i) {
+      const double* d = d_inv_[i].data();
+      const double* l = l_[i].data();  // L_i^T(r,c) = L_i(c,r) = l[c + 3r]
+      double* bi = interior + 3 * i;
+      const double y0 = bi[0], y1 = bi[1], y2 = bi[2];
+      const double z0 = d[0] * y0 + d[3] * y1 + d[6] * y2;
+      const double z1 = d[1] * y0 + d[4] * y1 + d[7] * y2;
+      const double z2 = d[2] * y0 + d[5] * y1 + d[8] * y2;
+      const double n0 = z0 - (l[0] * x0 + l[1] * x1 + l[2] * x2);
+      const double n1 = z1 - (l[3] * x0 + l[4] * x1 + l[5] * x2);
+      const double n2 = z2 - (l[6] * x0 + l[7] * x1 + l[8] * x2);
+      x0 = bi[0] = n0;
+      x1 = bi[1] = n1;
+      x2 = bi[2] = n2;
+    }
+#endif
   }
 
   int size() const { return n_; }
@@ -559,6 +643,7 @@ class BlockTridiagonalLdlt {
   int failed_block_ = -1;
   std::vector<Block> d_inv_;  // D_i^{-1}, i in [0, n)
   std::vector<Block> l_;      // L_i = lower[i] D_i^{-1}
+  std::vector<Block> lt_;     // B = 3: L_i^T (the back sweep's operand, see BackSubstituteFromLast)
   Block last_pivot_ = Block::Zero();
 };
 
