@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include "tasks/partition/schedule_sim.h"
+#include "tests/support/schedule_cases.h"
 
 namespace fps::tasks {
 namespace {
@@ -73,28 +74,10 @@ TEST(ScheduleOverlap, EmptyChainIsTheGreedyPhase) {
 }
 
 OverlappedStep RandomStep(std::mt19937& rng, int stages, int chunks, int tasks) {
-  std::uniform_real_distribution<double> cost(1e-6, 1e-4);
-  OverlappedStep s;
-  for (int k = 0; k < stages; ++k) {
-    StepProfile::Phase st;
-    st.serial_before_s = cost(rng);
-    for (int j = 0; j < chunks; ++j) st.cost_s.push_back(cost(rng));
-    s.chain.push_back(st);
-  }
-  s.chain_tail_s = cost(rng);
-  for (int j = 0; j < tasks; ++j) s.tasks_s.push_back(cost(rng));
-  s.serial_after_s = cost(rng);
-  return s;
+  return test::RandomOverlappedStep(rng, stages, chunks, tasks);
 }
 
-SimOverheads SomeOverheads() {
-  SimOverheads o;
-  o.per_phase_s = 3e-6;
-  o.per_task_s = 2e-7;
-  o.per_index_s = 5e-8;
-  o.per_spawn_s = 1e-7;
-  return o;
-}
+using test::SomeOverheads;
 
 // One core: everything in a row — per_phase, every spawn (the tasks', the chain's start and its
 // chunks'), every item's per_task + per_index, every cost.

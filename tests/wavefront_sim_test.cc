@@ -15,6 +15,7 @@
 #include <gtest/gtest.h>
 
 #include "tasks/partition/schedule_sim.h"
+#include "tests/support/schedule_cases.h"
 #include "tasks/partition/wavefront_sim.h"
 
 namespace fps::tasks {
@@ -79,30 +80,12 @@ TEST(WavefrontSim, HandWorkedSchedule) {
   EXPECT_DOUBLE_EQ(ra.critical_path_s, 8.0);
 }
 
+// Stage 1 without chunks, too.
 OverlappedStep RandomStep(std::mt19937& rng, int stages, int chunks, int lines) {
-  std::uniform_real_distribution<double> cost(1e-6, 1e-4);
-  OverlappedStep s;
-  for (int k = 0; k < stages; ++k) {
-    StepProfile::Phase st;
-    st.serial_before_s = cost(rng);
-    const int m = k == 1 ? 0 : chunks;  // a stage without chunks, too
-    for (int j = 0; j < m; ++j) st.cost_s.push_back(cost(rng));
-    s.chain.push_back(st);
-  }
-  s.chain_tail_s = cost(rng);
-  for (int j = 0; j < lines; ++j) s.tasks_s.push_back(cost(rng));
-  s.serial_after_s = cost(rng);
-  return s;
+  return test::RandomOverlappedStep(rng, stages, chunks, lines, /*empty_stage=*/1);
 }
 
-SimOverheads SomeOverheads() {
-  SimOverheads o;
-  o.per_phase_s = 3e-6;
-  o.per_task_s = 2e-7;
-  o.per_index_s = 5e-8;
-  o.per_spawn_s = 1e-7;
-  return o;
-}
+using test::SomeOverheads;
 
 SimConfig OverlapConfig(int P, const SimOverheads& o) {
   SimConfig c;
