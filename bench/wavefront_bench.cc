@@ -26,10 +26,13 @@
 #include <cstdio>
 #include <exception>
 #include <functional>
+#include <memory>
+#include <ctime>
 #include <string>
 #include <vector>
 
 #include "bench/support/schedule_recording.h"
+#include "tasks/graph/graph_runner.h"
 #include "tasks/partition/schedule_sim.h"
 #include "tasks/partition/wavefront_sim.h"
 
@@ -195,5 +198,91 @@ void BM_WavefrontPredict(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_WavefrontPredict)->ArgName("system")->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->Iterations(1);
+
+// BM_WavefrontOverhead (docs/performance.md §36): what the wavefront runtime costs at one thread,
+// measured side by side in one process. Four copies of the pipelined case study (63 lines, the
+// ramp shortened to 5 s, started from the catenary, warmed up over warm_s seconds), each on its
+// own runner, advanced in turns of kBlock = 50 steps (the case study's output interval, 0.5 s: the
+// block the CLI runs as one wavefront), kTurns turns each, the order of the four rotating per turn,
+// each turn timed by the process's CPU clock:
+//   serial:    Step() on the SerialRunner (the reference: no graph at all);
+//   phases:    Step() on GraphRunner(64, 1): one flow-graph phase a step (analysis.coupling.wavefront
+//              false, the §33 runtime);
+//   wave:      StepBlock(50) on GraphRunner(64, 1): the wavefront with node priorities (the default);
+//   wave_fifo: the same without priorities (SetWavefrontPriorities(false)).
+// Counters: CPU µs per step of each, the ratios to serial (the scheduling overhead of each runtime
+// at one thread), and same_bits = 1 when the four hull tracks (the hull's position after every
+// turn) are bit-identical.
+void BM_WavefrontOverhead(benchmark::State& state) {
+  constexpr int kBlock = 50, kTurns = 40;
+  constexpr int kVariants = 4;
+  const char* names[kVariants] = {"serial", "phases", "wave", "wave_fifo"};
+  engine::SerialRunner serial;
+  std::unique_ptr<tasks::GraphRunner> graph[kVariants];
+  std::unique_ptr<engine::FloatingSystem> sys[kVariants];
+  try {
+    engine::Scenario sc = bench::PredictScenario(63, engine::CouplingKind::kWkc, 2);  // pipelined
+    sc.analysis.ramp_s = 5.0;
+    const int indices = engine::FloatingSystem::RunnerIndices(sc);
+    for (int v = 0; v < kVariants; ++v) {
+      engine::ParallelRunner* r = &serial;
+      if (v > 0) {
+        graph[v] = std::make_unique<tasks::GraphRunner>(indices, 1);
+        if (v == 3) graph[v]->SetWavefrontPriorities(false);
+        r = graph[v].get();
+      }
+      engine::Scenario s = sc;
+      s.analysis.coupling.wavefront = v >= 2;
+      sys[v] = std::make_unique<engine::FloatingSystem>(s, r);
+    }
+  } catch (const std::exception& e) {
+    state.SkipWithError((std::string("cannot load the case study (run from the source tree or set "
+                                     "FPS_CASE_STUDY_DIR): ") + e.what()).c_str());
+    for (auto _ : state) {
+    }
+    return;
+  }
+  const double dt = sys[0]->scenario().analysis.dt_s;
+  const int warm_blocks = static_cast<int>(std::lround(state.range(0) / dt)) / kBlock;
+  for (int v = 0; v < kVariants; ++v) {
+    sys[v]->StartDynamics();
+    sys[v]->ReserveBlock(kBlock);
+  }
+  auto turn = [&](int v) {
+    if (v >= 2) return sys[v]->StepBlock(dt, kBlock).last.ok;
+    bool ok = true;
+    for (int k = 0; k < kBlock; ++k) ok = sys[v]->Step(dt).ok && ok;
+    return ok;
+  };
+  for (int b = 0; b < warm_blocks; ++b)
+    for (int v = 0; v < kVariants; ++v)
+      if (!turn(v)) state.SkipWithError("a step failed in the warm-up");
+  auto cpu = [] {
+    timespec t{};
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+    return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+  };
+  for (auto _ : state) {
+    double secs[kVariants] = {};
+    bool same = true;
+    for (int t = 0; t < kTurns; ++t) {
+      for (int j = 0; j < kVariants; ++j) {
+        const int v = (j + t) % kVariants;
+        const double c0 = cpu();
+        if (!turn(v)) state.SkipWithError("a step failed");
+        secs[v] += cpu() - c0;
+      }
+      for (int v = 1; v < kVariants; ++v) same = same && sys[v]->hull_state().position == sys[0]->hull_state().position;
+    }
+    const double steps = static_cast<double>(kTurns) * kBlock;
+    for (int v = 0; v < kVariants; ++v) {
+      state.counters[std::string(names[v]) + "_us"] = 1e6 * secs[v] / steps;
+      if (v > 0) state.counters[std::string(names[v]) + "_over_serial"] = secs[v] / secs[0];
+    }
+    state.counters["wave_over_phases"] = secs[2] / secs[1];
+    state.counters["same_bits"] = same ? 1.0 : 0.0;
+  }
+}
+BENCHMARK(BM_WavefrontOverhead)->ArgName("warm_s")->Arg(5)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 }  // namespace

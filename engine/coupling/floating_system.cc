@@ -1,5 +1,6 @@
 #include "engine/coupling/floating_system.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 
@@ -549,6 +550,43 @@ CoupledStepReport FloatingSystem::Step(double dt) {
   }
   last_iterations_ = rep.newton_iterations;
   return rep;
+}
+
+bool FloatingSystem::runs_blocks() const {
+  return weak_ && weak_->pipelined() && num_lines() > 0 && scenario_.analysis.coupling.wavefront;
+}
+
+void FloatingSystem::ReserveBlock(int K) {
+  if (runs_blocks()) weak_->ReserveBlock(K);
+}
+
+CoupledBlockReport FloatingSystem::StepBlock(double dt, int K) {
+  CoupledBlockReport out;
+  if (!runs_blocks()) {
+    for (int k = 0; k < K; ++k) {
+      out.last = Step(dt);
+      out.newton_iterations += out.last.newton_iterations;
+      out.max_iterations = std::max(out.max_iterations, out.last.result.max_iterations);
+      out.cuts += out.last.result.cuts;
+      if (!out.last.ok) break;
+      ++out.steps;
+    }
+    return out;
+  }
+  const WkcBlockReport b = weak_->StepBlock(dt, K);
+  out.steps = b.steps;
+  out.newton_iterations = b.newton_iterations;
+  out.max_iterations = b.max_iterations;
+  out.cuts = b.cuts;
+  CoupledStepReport& rep = out.last;
+  rep.ok = b.last.ok;
+  rep.failed_line = b.last.failed_line;
+  rep.result = b.last.worst;
+  rep.newton_iterations = b.last.newton_iterations;
+  if (!rep.ok && rep.failed_line >= 0 && rep.result.worst_dof >= 0)
+    rep.failed_node = line_node_of_dof(rep.failed_line, rep.result.worst_dof);
+  last_iterations_ = rep.newton_iterations;
+  return out;
 }
 
 double FloatingSystem::time() const {

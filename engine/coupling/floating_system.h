@@ -59,6 +59,16 @@ struct CoupledStepReport {
   int newton_iterations = 0;
 };
 
+// StepBlock's K steps: those that completed, the report of the last step run (the failed one, or
+// the last), and what a driver sums over steps (the failed step's included).
+struct CoupledBlockReport {
+  int steps = 0;
+  CoupledStepReport last;
+  long newton_iterations = 0;
+  int max_iterations = 0;  // max over steps of last.result.max_iterations
+  long cuts = 0;           // Σ over steps of result.cuts
+};
+
 class FloatingSystem {
  public:
   // Tasks per evaluation of the hull's Morison members (MorisonHull::SetRunner): enough for 16 cores.
@@ -119,6 +129,13 @@ class FloatingSystem {
   void StartDynamics();
   // Advances by dt (the hull step for WkC, the system step for StC).
   CoupledStepReport Step(double dt);
+  // True for the pipelined weak coupling with analysis.coupling.wavefront and lines: StepBlock then
+  // runs K steps as one wavefront graph (WeakCoupling::StepBlock), the same bits as K Steps.
+  bool runs_blocks() const;
+  // K steps of dt, stopping after a failed one: one wavefront where runs_blocks(), else K Steps.
+  // ReserveBlock(K) before the time loop allocates the wavefront's rings and graph.
+  CoupledBlockReport StepBlock(double dt, int K);
+  void ReserveBlock(int K);
   double time() const;
   RigidBodyState hull_state() const;
 

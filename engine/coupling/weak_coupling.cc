@@ -1,5 +1,7 @@
 #include "engine/coupling/weak_coupling.h"
 
+#include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdio>
 
@@ -187,21 +189,30 @@ void WeakCoupling::Start(const RigidBodyState& s0, double t0) {
   ReduceLineLoads();
 }
 
-// Line i's task over [t_, t_ + dt]: its fairlead (and a frame line's top rotation) on the curve from
-// s0 to s1, its substeps, and the moment of its top force about the CG at t_ + dt.
-void WeakCoupling::AdvanceLine(int i, double dt, const RigidBodyState& s0, const RigidBodyState& s1,
-                               const BodyPointFrame& f0, const BodyPointFrame& f1) {
-  const double t_new = t_ + dt;
-  tops_[i]->SetSegment(t_, PointOf(f0, fairleads_[i]), t_new, PointOf(f1, fairleads_[i]));
+// Line i's task over [t0, t0 + dt]: its fairlead (and a frame line's top rotation) on the curve from
+// s0 to s1, its substeps, its result, and its top force and that force's moment about the CG at
+// t0 + dt (plus a frame line's clamp moment).
+void WeakCoupling::AdvanceLine(int i, double t0, double dt, const RigidBodyState& s0, const RigidBodyState& s1,
+                               const BodyPointFrame& f0, const BodyPointFrame& f1, StepResult* result,
+                               Vec3* force, Vec3* moment) {
+  const double t_new = t0 + dt;
+  tops_[i]->SetSegment(t0, PointOf(f0, fairleads_[i]), t_new, PointOf(f1, fairleads_[i]));
   if (is_frame(i)) {
-    rotations_[i]->SetSegment(t_, s0, t_new, s1);
-    results_[i] = AdvanceInSubsteps(*frames_[i], dt, substeps_[i]);
+    rotations_[i]->SetSegment(t0, s0, t_new, s1);
+    *result = AdvanceInSubsteps(*frames_[i], dt, substeps_[i]);
     const FrameLineSolver& L = *frames_[i];
-    line_moments_[i] = MomentAboutCg(f1, s1.position, fairleads_[i], L.top_force()) + L.top_moment();
+    if (force != nullptr) *force = L.top_force();
+    *moment = MomentAboutCg(f1, s1.position, fairleads_[i], L.top_force()) + L.top_moment();
     return;
   }
-  results_[i] = AdvanceInSubsteps(*lines_[i], dt, substeps_[i]);
-  line_moments_[i] = MomentAboutCg(f1, s1.position, fairleads_[i], lines_[i]->top_force());
+  *result = AdvanceInSubsteps(*lines_[i], dt, substeps_[i]);
+  if (force != nullptr) *force = lines_[i]->top_force();
+  *moment = MomentAboutCg(f1, s1.position, fairleads_[i], lines_[i]->top_force());
+}
+
+void WeakCoupling::AdvanceLine(int i, double t0, double dt, const RigidBodyState& s0, const RigidBodyState& s1,
+                               const BodyPointFrame& f0, const BodyPointFrame& f1) {
+  AdvanceLine(i, t0, dt, s0, s1, f0, f1, &results_[i], nullptr, &line_moments_[i]);
 }
 
 WkcStepReport WeakCoupling::Step(double dt) {
@@ -237,7 +248,7 @@ WkcStepReport WeakCoupling::Step(double dt) {
       hull_->Prefetch(t_new + dt);
     }
     for (int c = (i + n - 1) % n; c < ahead_chunks; c += n) ahead_->AheadChunk(c);
-    AdvanceLine(i, dt, s0, s1, f0, f1);
+    AdvanceLine(i, t_, dt, s0, s1, f0, f1);
   });
   const auto t2 = Clock::now();
   timings_.lines += Seconds(t1, t2);
@@ -279,27 +290,12 @@ WkcStepReport WeakCoupling::StepPipelined(double dt) {
   // AcceptStep touches them, and each model only its own). On a runner without a nested phase they
   // run in that order. The blocks' sums are added in block order by EndAccept, and a prefetched
   // load is the value the RK4 would compute: the same bits either way.
-  ParallelRunner* nested = runner_->Nested();
-  SerialRunner serial;
   runner_->ForEach(n + 1, [&](int i) {
     if (i == 0) {
-      hull_->BeginAccept(s1, t_new);
-      const int parts = hull_->AcceptParts();
-      (nested != nullptr ? nested : static_cast<ParallelRunner*>(&serial))
-          ->ForEach(parts + hull_->num_models(), [&](int c) {
-            if (c < parts) {
-              hull_->AcceptPart(c);
-            } else {
-              hull_->PrefetchModel(c - parts, t_new + 0.5 * dt);
-              hull_->PrefetchModel(c - parts, t_new + dt);
-            }
-          });
-      hull_->EndAccept();
-      StageLoads stage(this);
-      s2 = Rk4Step(hull_->properties(), s1, t_new, dt, stage);
+      HullAhead(s1, t_new, dt, &s2);
       return;
     }
-    AdvanceLine(i - 1, dt, s0, s1, f0, f1);
+    AdvanceLine(i - 1, t_, dt, s0, s1, f0, f1);
   });
   const auto t2 = Clock::now();
   timings_.lines += Seconds(t1, t2);  // the hull's overlapped step included
@@ -316,19 +312,177 @@ WkcStepReport WeakCoupling::StepPipelined(double dt) {
   return Report();
 }
 
-WkcStepReport WeakCoupling::Report() const {
+void WeakCoupling::HullAhead(const RigidBodyState& s1, double t1, double dt, RigidBodyState* s2) {
+  ParallelRunner* nested = runner_->Nested();
+  SerialRunner serial;
+  hull_->BeginAccept(s1, t1);
+  const int parts = hull_->AcceptParts();
+  (nested != nullptr ? nested : static_cast<ParallelRunner*>(&serial))
+      ->ForEach(parts + hull_->num_models(), [&](int c) {
+        if (c < parts) {
+          hull_->AcceptPart(c);
+        } else {
+          hull_->PrefetchModel(c - parts, t1 + 0.5 * dt);
+          hull_->PrefetchModel(c - parts, t1 + dt);
+        }
+      });
+  hull_->EndAccept();
+  StageLoads stage(this);
+  *s2 = Rk4Step(hull_->properties(), s1, t1, dt, stage);
+}
+
+WkcStepReport WeakCoupling::ReportOf(const StepResult* results) const {
   WkcStepReport rep;
   for (std::size_t i = 0; i < lines_.size(); ++i) {
-    rep.newton_iterations += results_[i].iterations;
-    if (!results_[i].ok() && rep.ok) {
+    rep.newton_iterations += results[i].iterations;
+    if (!results[i].ok() && rep.ok) {
       rep.ok = false;
       rep.failed_line = static_cast<int>(i);
-      rep.worst = results_[i];
-    } else if (rep.ok && results_[i].max_iterations >= rep.worst.max_iterations) {
-      rep.worst = results_[i];
+      rep.worst = results[i];
+    } else if (rep.ok && results[i].max_iterations >= rep.worst.max_iterations) {
+      rep.worst = results[i];
     }
   }
   return rep;
+}
+
+WkcStepReport WeakCoupling::Report() const { return ReportOf(results_.data()); }
+
+
+// The pipelined scheme's K steps as a wavefront (StepBlock). Block step k is the step from T(k) =
+// block_times_[k] (T(0) = t_, T(k + 1) = T(k) + dt, the per-step accumulation); the hull's states
+// S(k) = s at T(k) live in block_states_[k mod 4], S(0) = state_, S(1) = hull_ahead_ (one step
+// ahead). Per task, what StepPipelined's phase and epilogue do for that step:
+//   Chain(k): HullAhead(S(k+1) at T(k+1)) -> S(k+2) and its frame (reads t_, line_force_, prev_*);
+//   Item(i, k): line i over [T(k), T(k+1)] from S(k), S(k+1) -> its result, top force and moment,
+//     in the slots of step k mod 2;
+//   Join(k): prev_* = line_*, t_prev_loads_ = t_ = T(k), then t_ = T(k+1) and line_* = the slots'
+//     sums in line order (ReduceLineLoads' order and arithmetic), and the step's report.
+// The rings are large enough: Chain(k) overwrites S(k−2)'s slot (3 would do), which only items of
+// steps <= k−2 read, all finished before Join(k−1); Item(i, k + 2) overwrites step k's line slots
+// after Chain(k+1), so after Join(k) read them. Chain(k) reads what Join(k−1) wrote, and Join(k)
+// writes what Chain(k) reads only after it (Join(k) after Chain(k)). A failed line sets stop_ to
+// the least failed step: tasks of later steps return at once (or are discarded), every task of the
+// first failed step runs, so its report is deterministic.
+class WeakCoupling::BlockBody final : public WavefrontBody {
+ public:
+  BlockBody(WeakCoupling* w, double dt, int K) : w_(w), dt_(dt), stop_(K) {}
+  const RigidBodyState& S(int k) const { return w_->block_states_[static_cast<std::size_t>(k % kStateRing)]; }
+  RigidBodyState& S(int k) { return w_->block_states_[static_cast<std::size_t>(k % kStateRing)]; }
+  const BodyPointFrame& F(int k) const { return w_->block_frames_[static_cast<std::size_t>(k % kStateRing)]; }
+  double T(int k) const { return w_->block_times_[static_cast<std::size_t>(k)]; }
+
+  void Chain(int k) override {
+    if (stop_.load(std::memory_order_acquire) < k) return;
+    w_->HullAhead(S(k + 1), T(k + 1), dt_, &S(k + 2));
+    w_->block_frames_[static_cast<std::size_t>((k + 2) % kStateRing)] = BodyPointFrame(S(k + 2));
+  }
+  void Item(int i, int k) override {
+    if (stop_.load(std::memory_order_acquire) < k) return;
+    const int r = k & 1;
+    StepResult& res = w_->block_results_[r][static_cast<std::size_t>(i)];
+    w_->AdvanceLine(i, T(k), dt_, S(k), S(k + 1), F(k), F(k + 1), &res, &w_->block_forces_[r][static_cast<std::size_t>(i)],
+                    &w_->block_moments_[r][static_cast<std::size_t>(i)]);
+    if (!res.ok()) {
+      int s = stop_.load(std::memory_order_relaxed);
+      while (k < s && !stop_.compare_exchange_weak(s, k, std::memory_order_acq_rel)) {
+      }
+    }
+  }
+  void Join(int k) override {
+    if (stop_.load(std::memory_order_acquire) < k) return;
+    const int r = k & 1;
+    w_->prev_force_ = w_->line_force_;
+    w_->prev_moment_ = w_->line_moment_;
+    w_->t_prev_loads_ = T(k);
+    w_->have_prev_ = true;
+    w_->t_ = T(k + 1);
+    w_->line_force_.setZero();
+    w_->line_moment_.setZero();
+    const std::size_t n = w_->lines_.size();
+    for (std::size_t i = 0; i < n; ++i) {
+      w_->line_force_ += w_->block_forces_[r][i];
+      w_->line_moment_ += w_->block_moments_[r][i];
+    }
+    const WkcStepReport rep = w_->ReportOf(w_->block_results_[r].data());
+    report.last = rep;
+    report.newton_iterations += rep.newton_iterations;
+    report.max_iterations = std::max(report.max_iterations, rep.worst.max_iterations);
+    report.cuts += rep.worst.cuts;
+    report.steps = rep.ok ? k + 1 : k;
+    last_run = k;
+  }
+
+  WkcBlockReport report;
+  int last_run = -1;  // the last step whose Join ran
+
+ private:
+  WeakCoupling* w_;
+  double dt_;
+  std::atomic<int> stop_;
+};
+
+void WeakCoupling::ReserveBlock(int K) {
+  FPS_DEMAND(K >= 1, "block of " << K << " steps");
+  const std::size_t n = lines_.size();
+  if (block_capacity_ < K) {
+    block_states_.assign(kStateRing, RigidBodyState{});
+    block_frames_.assign(kStateRing, BodyPointFrame(RigidBodyState{}));
+    block_times_.assign(static_cast<std::size_t>(K) + 1, 0.0);
+    for (int r = 0; r < 2; ++r) {
+      block_results_[r].assign(n, StepResult{});
+      block_forces_[r].assign(n, Vec3::Zero());
+      block_moments_[r].assign(n, Vec3::Zero());
+    }
+    block_capacity_ = K;
+  }
+  if (n > 0) runner_->ReserveWavefront(static_cast<int>(n), K);
+}
+
+WkcBlockReport WeakCoupling::StepBlock(double dt, int K) {
+  FPS_DEMAND(pipelined_ && !lines_.empty(), "StepBlock runs the pipelined weak coupling with lines");
+  FPS_DEMAND(K >= 1, "block of " << K << " steps");
+  WkcBlockReport out;
+  auto add = [&out](const WkcStepReport& r) {
+    out.last = r;
+    out.newton_iterations += r.newton_iterations;
+    out.max_iterations = std::max(out.max_iterations, r.worst.max_iterations);
+    out.cuts += r.worst.cuts;
+  };
+  if (!have_ahead_ || ahead_dt_ != dt) {  // the hull's first step comes before any phase: Step's path
+    const WkcStepReport r = StepPipelined(dt);
+    add(r);
+    if (!r.ok) return out;
+    out.steps = 1;
+    if (--K == 0) return out;
+  }
+  ReserveBlock(K);
+  const auto t0 = Clock::now();
+  block_times_[0] = t_;
+  for (int k = 0; k < K; ++k) block_times_[static_cast<std::size_t>(k) + 1] = block_times_[static_cast<std::size_t>(k)] + dt;
+  block_states_[0] = state_;
+  block_states_[1] = hull_ahead_;
+  block_frames_[0] = BodyPointFrame(state_);
+  block_frames_[1] = BodyPointFrame(hull_ahead_);
+  BlockBody body(this, dt, K);
+  runner_->Wavefront(static_cast<int>(lines_.size()), K, body);
+  const int run = body.last_run + 1;  // steps whose join ran (>= 1: step 0's always does)
+  state_ = body.S(run);
+  hull_ahead_ = body.S(run + 1);
+  const int r = (run - 1) & 1;
+  for (std::size_t i = 0; i < lines_.size(); ++i) {
+    results_[i] = block_results_[r][i];
+    line_moments_[i] = block_moments_[r][i];
+  }
+  timings_.lines += Seconds(t0, Clock::now());  // the hull's overlapped steps and the joins included
+  timings_.steps += run;
+  const WkcBlockReport& b = body.report;
+  out.last = b.last;
+  out.newton_iterations += b.newton_iterations;
+  out.max_iterations = std::max(out.max_iterations, b.max_iterations);
+  out.cuts += b.cuts;
+  out.steps += b.steps;
+  return out;
 }
 
 }  // namespace fps::engine

@@ -55,6 +55,17 @@ struct WkcStepReport {
   int newton_iterations = 0;  // summed over lines and substeps
 };
 
+// StepBlock's K steps: the steps that completed (K, or the index of the failed step: steps before it
+// completed), the report of the last step run (the failed one, or step K − 1), and the per-step
+// quantities a driver accumulates, summed (or the max) over the steps run, the failed one included.
+struct WkcBlockReport {
+  int steps = 0;
+  WkcStepReport last;
+  long newton_iterations = 0;  // Σ over steps of WkcStepReport::newton_iterations
+  int max_iterations = 0;      // max over steps of worst.max_iterations
+  long cuts = 0;               // Σ over steps of worst.cuts
+};
+
 // Per-line time steps (the spec: "hull and line Δt set independently, and each line may have its own
 // Δt"): line i takes k_i = hull_dt / line_dt[i] substeps per hull step, so line_dt[i] must divide
 // the hull step: |k_i line_dt[i] − hull_dt| <= 1e-9 hull_dt with k_i = round(hull_dt / line_dt[i]) >= 1.
@@ -98,6 +109,18 @@ class WeakCoupling {
   // The pipelined scheme above (call before Start; off by default). Not with a look-ahead.
   void SetPipelined(bool on);
   bool pipelined() const { return pipelined_; }
+  // The pipelined scheme's K steps of dt as ONE wavefront graph (ParallelRunner::Wavefront): Chain(k)
+  // is the hull's task of step k (its state one step ahead, with its nested phases), Item(i, k)
+  // advances line i, Join(k) reduces the line loads. No barrier per step: line i may start step
+  // k + 1 as soon as its own step k and the hull's state s_{k+2} are done. The same bits as K calls
+  // of Step(dt) (each task computes what that step's task computed, from the same inputs; the
+  // per-step values that a line may overwrite before the join reads them are kept in rings). A step
+  // whose line fails ends the block there: the report is that step's (Step's report), the tasks of
+  // later steps do not run or are discarded, and the state is then only good for reporting. A
+  // first step (or a new dt) runs as Step first. Pipelined only; ReserveBlock(K) before the time
+  // loop allocates the rings and the runner's graph (else the first block of a new K does).
+  WkcBlockReport StepBlock(double dt, int K);
+  void ReserveBlock(int K);
 
   const RigidBodyState& state() const { return state_; }
   double time() const { return t_; }
@@ -119,8 +142,17 @@ class WeakCoupling {
   // The line loads the hull's RK4 sees at time t: held (the paper's scheme), or extrapolated.
   void LineLoadsAt(double t, Vec3* force, Vec3* moment) const;
   WkcStepReport StepPipelined(double dt);
-  void AdvanceLine(int i, double dt, const RigidBodyState& s0, const RigidBodyState& s1, const BodyPointFrame& f0,
-                   const BodyPointFrame& f1);
+  // Line i's task over [t0, t0 + dt]; writes results_[i] and line_moments_[i] (or the given slots).
+  void AdvanceLine(int i, double t0, double dt, const RigidBodyState& s0, const RigidBodyState& s1,
+                   const BodyPointFrame& f0, const BodyPointFrame& f1);
+  void AdvanceLine(int i, double t0, double dt, const RigidBodyState& s0, const RigidBodyState& s1,
+                   const BodyPointFrame& f0, const BodyPointFrame& f1, StepResult* result, Vec3* force,
+                   Vec3* moment);
+  // Task 0 of the pipelined phase: accepts s1 at t1 into the hull models and integrates the hull over
+  // [t1, t1 + dt] with the extrapolated line loads into *s2.
+  void HullAhead(const RigidBodyState& s1, double t1, double dt, RigidBodyState* s2);
+  WkcStepReport ReportOf(const StepResult* results) const;
+  class BlockBody;
 
   std::vector<LineSolver*> lines_;
   std::vector<FairleadMotion*> tops_;
@@ -145,6 +177,16 @@ class WeakCoupling {
   RigidBodyState hull_ahead_;
   double ahead_dt_ = 0.0, t_prev_loads_ = 0.0;
   Vec3 prev_force_ = Vec3::Zero(), prev_moment_ = Vec3::Zero();
+  // StepBlock's rings (ReserveBlock): the hull's states and frames by step mod kStateRing, the step
+  // times, and each line's result, top force and moment by step mod 2 (the ring sizes: wavefront
+  // order, weak_coupling.cc).
+  static constexpr int kStateRing = 4;
+  std::vector<RigidBodyState> block_states_;
+  std::vector<BodyPointFrame> block_frames_;
+  std::vector<double> block_times_;                   // t at the start of each block step, and its end
+  std::vector<StepResult> block_results_[2];
+  std::vector<Vec3> block_forces_[2], block_moments_[2];
+  int block_capacity_ = 0;
 };
 
 }  // namespace fps::engine

@@ -725,6 +725,7 @@ void LoadCouplingSection(ProblemSink& sink, const YAML::Node& node, CouplingSpec
   m.ReadChoice("type", c.kind, kCouplings);
   m.ReadInt("line_substeps", c.line_substeps, Need::kOptional, Range::AtLeast(1, ">= 1"));
   m.ReadBool("pipelined", c.pipelined);
+  m.ReadBool("wavefront", c.wavefront);
   m.ReadChoice("ordering", c.ordering, kOrderings);
   m.ReadChoice("factorization", c.factorization, kFactors);
   m.ReadBool("symmetric_tangent", c.symmetric_tangent);
@@ -888,6 +889,7 @@ void WriteCouplingYaml(std::ostream& o, const CouplingSpec& c) {
   o << "    type: " << CouplingName(c.kind) << "\n";
   o << "    line_substeps: " << c.line_substeps << "\n";
   o << "    pipelined: " << (c.pipelined ? "true" : "false") << "\n";
+  o << "    wavefront: " << (c.wavefront ? "true" : "false") << "\n";
   for (const auto& [w, v] : kOrderings)
     if (v == c.ordering) o << "    ordering: " << w << "\n";
   for (const auto& [w, v] : kFactors)

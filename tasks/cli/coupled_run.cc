@@ -170,38 +170,74 @@ int RunCoupled(const engine::Scenario& sc, const CoupledRunOptions& o) {
   ProgressLine progress(o.quiet, ana.duration_s);
   const auto loop0 = Clock::now();
   sample(0.0);
-  for (long n = 1; n <= steps; ++n) {
-    const double t_before = sys->time();
-    engine::CoupledStepReport rep;
-    try {
-      if (recorder) recorder->BeginStep();
-      rep = sys->Step(dt);
-      if (recorder) recorder->EndStep();
-    } catch (const NumericalError& e) {
-      info.failure = e.failure();
-      break;
+  // A failed step (its start time, report): the failure the summary names.
+  auto record_failure = [&](double t_before, const engine::CoupledStepReport& rep) {
+    char what[240];
+    std::snprintf(what, sizeof what,
+                  "%s in the step from t = %.6g s (%d step cut(s), %d Newton iterations; norm = relative "
+                  "residual)",
+                  engine::ToString(rep.result.status), t_before, rep.result.cuts, rep.result.iterations);
+    NumericalFailure f;
+    f.time_s = t_before + dt;
+    f.line = rep.failed_line >= 0 ? sys->line_name(rep.failed_line) : "coupled system";
+    f.node = rep.failed_node;
+    f.norm = rep.result.residual_norm;
+    f.what = what;
+    info.failure = f;
+  };
+  if (sys->runs_blocks()) {
+    // The pipelined WkC's wavefront: the steps up to the next output sample as one graph (no
+    // barrier per step; the same bits as step by step), outputs sampled between blocks.
+    sys->ReserveBlock(static_cast<int>(std::min(out_every, steps)));
+    for (long n = 0; n < steps;) {
+      const long next = std::min(steps, (n / out_every + 1) * out_every);
+      const int K = static_cast<int>(next - n);
+      const double t_block = sys->time();
+      engine::CoupledBlockReport b;
+      try {
+        if (recorder) recorder->BeginStep();
+        b = sys->StepBlock(dt, K);
+        if (recorder) recorder->EndStep();
+      } catch (const NumericalError& e) {
+        info.failure = e.failure();
+        break;
+      }
+      info.newton_iterations_total += b.newton_iterations;
+      info.newton_iterations_max = std::max(info.newton_iterations_max, b.max_iterations);
+      info.step_cuts += b.cuts;
+      if (!b.last.ok) {
+        info.steps = n + b.steps;
+        record_failure(t_block + b.steps * dt, b.last);
+        break;
+      }
+      n = next;
+      info.steps = n;
+      sample(n * dt);
+      progress.Update(n * dt);
     }
-    info.newton_iterations_total += rep.newton_iterations;
-    info.newton_iterations_max = std::max(info.newton_iterations_max, rep.result.max_iterations);
-    info.step_cuts += rep.result.cuts;
-    if (!rep.ok) {
-      char what[240];
-      std::snprintf(what, sizeof what,
-                    "%s in the step from t = %.6g s (%d step cut(s), %d Newton iterations; norm = relative "
-                    "residual)",
-                    engine::ToString(rep.result.status), t_before, rep.result.cuts, rep.result.iterations);
-      NumericalFailure f;
-      f.time_s = t_before + dt;
-      f.line = rep.failed_line >= 0 ? sys->line_name(rep.failed_line) : "coupled system";
-      f.node = rep.failed_node;
-      f.norm = rep.result.residual_norm;
-      f.what = what;
-      info.failure = f;
-      break;
+  } else {
+    for (long n = 1; n <= steps; ++n) {
+      const double t_before = sys->time();
+      engine::CoupledStepReport rep;
+      try {
+        if (recorder) recorder->BeginStep();
+        rep = sys->Step(dt);
+        if (recorder) recorder->EndStep();
+      } catch (const NumericalError& e) {
+        info.failure = e.failure();
+        break;
+      }
+      info.newton_iterations_total += rep.newton_iterations;
+      info.newton_iterations_max = std::max(info.newton_iterations_max, rep.result.max_iterations);
+      info.step_cuts += rep.result.cuts;
+      if (!rep.ok) {
+        record_failure(t_before, rep);
+        break;
+      }
+      info.steps = n;
+      if (n % out_every == 0 || n == steps) sample(n * dt);
+      progress.Update(n * dt);
     }
-    info.steps = n;
-    if (n % out_every == 0 || n == steps) sample(n * dt);
-    progress.Update(n * dt);
   }
   progress.Clear();
   info.wall_s = std::chrono::duration<double>(Clock::now() - wall0).count();

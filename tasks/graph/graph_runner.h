@@ -4,7 +4,24 @@
 // moment; wait_for_all is the join (DESIGN.md §3). Exceptions from bodies propagate out of ForEach
 // after the graph is reset. Nested(): a HelpFirstPhase that every node serves before its own body
 // (help_first_phase.h).
+//
+// Wavefront (ParallelRunner::Wavefront, docs/performance.md §36): a second graph of K steps × (n
+// items + a chain + a join) continue_nodes with the header's edges, built once per size by
+// ReserveWavefront (a larger request rebuilds it; a smaller one skips the extra nodes' bodies) and
+// re-triggered per block, so a block pays one trigger and one join for its K steps. The schedule
+// rule is the one tasks::SimulateWavefront calls step_first_lpt:
+// - the chain's nested phases first: every item serves them before its body (Help), and an item
+//   that ends while the chain runs and no item is ready (the chain's step c: items of step c whose
+//   step c − 1 is done, against those started) serves them until one is or the chain ends;
+// - then by node priority (oneTBB orders a graph's ready prioritised tasks): chains and joins
+//   first, then items by step, then within a step the heaviest first. Item slot j runs item
+//   order[j]: every 8th block times its items (two clock reads each) and the order is re-sorted
+//   by those costs after it (heaviest first, ties by index), so priorities follow the measured
+//   costs with no graph rebuilt. The order changes only the schedule, never the results.
+// SetWavefrontPriorities(false) builds the graph without priorities (oneTBB's own order; for the
+// overhead comparison in bench/wavefront_bench.cc).
 #include <atomic>
+#include <cstdint>
 #include <memory>
 #include <vector>
 
@@ -26,6 +43,12 @@ class GraphRunner final : public engine::ParallelRunner {
   void ForEach(int n, engine::IndexFunctionRef body) override;
   int threads() const override { return threads_; }
   engine::ParallelRunner* Nested() override { return &nested_; }
+  void Wavefront(int n, int K, engine::WavefrontBody& body) override;
+  void ReserveWavefront(int n, int K) override;
+  // Before the first ReserveWavefront (or the graph is rebuilt at the next one).
+  void SetWavefrontPriorities(bool on);
+  // The wavefront's item order (slot -> item) after the last block: a diagnostic.
+  const std::vector<int>& wavefront_order() const { return wave_order_; }
 
  private:
   int max_n_;
@@ -39,6 +62,25 @@ class GraphRunner final : public engine::ParallelRunner {
   std::unique_ptr<oneapi::tbb::flow::graph> graph_;
   std::unique_ptr<oneapi::tbb::flow::broadcast_node<oneapi::tbb::flow::continue_msg>> start_;
   std::vector<std::unique_ptr<oneapi::tbb::flow::continue_node<oneapi::tbb::flow::continue_msg>>> nodes_;
+
+  // The wavefront graph (ReserveWavefront): items k * wave_n_ + j, then the K chains, then the K joins.
+  void BuildWavefront(int n, int K);
+  void WaveItem(int j, int k);
+  void WaveChain(int k);
+  int wave_n_ = 0, wave_K_ = 0;  // built for
+  bool wave_priorities_ = true, wave_built_priorities_ = true;
+  int active_n_ = 0, active_K_ = 0;  // the running block's
+  engine::WavefrontBody* wave_body_ = nullptr;
+  std::unique_ptr<oneapi::tbb::flow::graph> wave_graph_;
+  std::unique_ptr<oneapi::tbb::flow::broadcast_node<oneapi::tbb::flow::continue_msg>> wave_start_;
+  std::vector<std::unique_ptr<oneapi::tbb::flow::continue_node<oneapi::tbb::flow::continue_msg>>> wave_nodes_;
+  std::unique_ptr<std::atomic<int>[]> wave_started_, wave_done_;  // per step: items begun, items ended
+  std::atomic<int> wave_chain_step_{-1};  // the step whose chain runs, -1 none
+  std::vector<int> wave_order_;           // slot -> item
+  std::vector<std::int64_t> wave_cost_ns_;  // per item, over the timed block
+  std::vector<int> wave_sort_scratch_;
+  bool wave_timing_ = false;
+  long wave_blocks_ = 0;
 };
 
 }  // namespace fps::tasks

@@ -22,6 +22,8 @@ void HelpFirstPhase::TaskEnd() noexcept {
   }
 }
 
+void HelpFirstPhase::Yield() noexcept { std::this_thread::yield(); }
+
 void HelpFirstPhase::HelpWhileActive() noexcept {
   // Between the chain's stages (its serial parts, ~1-20 µs) nothing is published: spin, and yield
   // after a while, so that a preempted owner gets the core back on a loaded machine.

@@ -62,6 +62,18 @@ class HelpFirstPhase final : public engine::ParallelRunner {
   // Serves published phases while an owner task runs (a task that found no outer task left to
   // start: otherwise it would take one, which serves them first anyway).
   void HelpWhileActive() noexcept;
+  // The same while keep() also holds (checked between indices): a task of a wavefront graph serves
+  // the chain while no outer task is ready (GraphRunner::Wavefront).
+  template <class Keep>
+  void HelpWhileActiveAnd(Keep keep) noexcept {
+    for (int idle = 0; active_.load(std::memory_order_acquire) && keep();) {
+      if (RunOne(true)) {
+        idle = 0;
+      } else if (++idle > 512) {
+        Yield();
+      }
+    }
+  }
   bool chain_active() const { return active_.load(std::memory_order_acquire); }
 
   // Indices run by Help() (not by the ForEach caller's own claims) over the runner's life: a
@@ -72,6 +84,7 @@ class HelpFirstPhase final : public engine::ParallelRunner {
   static constexpr std::uint32_t kIdleIndex = 0xffffffffu;
   // Claims and runs one index; false when none is left to claim in the published phase.
   bool RunOne(bool helper) noexcept;
+  static void Yield() noexcept;
 
   int threads_;
   std::atomic<std::uint64_t> next_{kIdleIndex};  // generation 0, idle

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <cstring>
 
 #include <oneapi/tbb/task_arena.h>
@@ -62,7 +63,7 @@ void TaskRecorder::NestedRecorder::ForEach(int n, engine::IndexFunctionRef body)
   const std::int64_t seq = next_++;
   NestedPhaseRecord& p = phases_[static_cast<std::size_t>(seq % capacity_)];
   p.seq = seq;
-  p.outer_phase = o.in_for_each_ ? o.next_phase_ - 1 : -1;
+  p.outer_phase = !o.in_for_each_ ? -1 : o.wave_outer_ >= 0 ? o.wave_outer_ : o.next_phase_ - 1;
   p.n = n;
   p.slot = ThreadSlot();
   p.state = PhaseState::kRunning;
@@ -152,6 +153,82 @@ void TaskRecorder::ForEach(int n, engine::IndexFunctionRef body) {
   p.end_ns = NowNs();
   p.state = PhaseState::kDone;
   in_for_each_ = false;
+}
+
+void TaskRecorder::Wavefront(int n, int K, engine::WavefrontBody& body) {
+  FPS_DEMAND(!in_for_each_, "TaskRecorder::Wavefront called from inside one of its own bodies");
+  FPS_DEMAND(n + 1 <= max_n_ && K <= capacity_,
+             "wavefront of " << n << " items over " << K << " steps on a recorder of " << max_n_ << " x " << capacity_);
+  if (n <= 0 || K <= 0) return;
+  std::int64_t base = -1;
+  for (int k = 0; k < K; ++k) {
+    FlushBeforeOverwrite();
+    const std::int64_t seq = next_phase_++;
+    if (k == 0) base = seq;
+    PhaseRecord& p = PhaseSlot(seq);
+    p.seq = seq;
+    p.step = open_step_;
+    p.index_in_step = open_step_ >= 0 ? phases_in_step_++ : static_cast<int>(std::min<std::int64_t>(seq, 1 << 30));
+    p.n = n + 1;
+    p.state = PhaseState::kRunning;
+    std::snprintf(p.label, sizeof p.label, "wavefront");
+    TaskEvent* ev = EventSlots(seq);
+    std::fill(ev, ev + n + 1, TaskEvent{});
+  }
+  // Each task writes only its own event slot; Chain(k) sets wave_outer_ on its own thread for the
+  // nested phases it starts (chains run one at a time), and the block's join publishes the slots.
+  class Recording final : public engine::WavefrontBody {
+   public:
+    Recording(TaskRecorder* r, engine::WavefrontBody* b, std::int64_t base) : r_(r), b_(b), base_(base) {}
+    void Chain(int k) override {
+      TaskEvent& e = r_->EventSlots(base_ + k)[0];
+      e.slot = ThreadSlot();
+      e.start_ns = r_->NowNs();
+      r_->wave_outer_ = base_ + k;
+      b_->Chain(k);
+      r_->wave_outer_ = -1;
+      e.end_ns = r_->NowNs();
+    }
+    void Item(int i, int k) override {
+      TaskEvent& e = r_->EventSlots(base_ + k)[i + 1];
+      e.slot = ThreadSlot();
+      e.start_ns = r_->NowNs();
+      b_->Item(i, k);
+      e.end_ns = r_->NowNs();
+    }
+    void Join(int k) override { b_->Join(k); }
+
+   private:
+    TaskRecorder* r_;
+    engine::WavefrontBody* b_;
+    std::int64_t base_;
+  } rec(this, &body, base);
+  in_for_each_ = true;
+  auto close = [&](PhaseState ok) {
+    for (int k = 0; k < K; ++k) {
+      PhaseRecord& p = PhaseSlot(base + k);
+      const TaskEvent* ev = EventSlots(base + k);
+      std::int64_t b = -1, e = -1;
+      bool all = true;
+      for (int i = 0; i <= n; ++i) {
+        if (ev[i].start_ns > 0 && (b < 0 || ev[i].start_ns < b)) b = ev[i].start_ns;
+        e = std::max(e, ev[i].end_ns);
+        all = all && ev[i].done();
+      }
+      p.begin_ns = b < 0 ? NowNs() : b;
+      p.end_ns = e < 0 ? p.begin_ns : e;
+      p.state = all && ok == PhaseState::kDone ? PhaseState::kDone : PhaseState::kFailed;
+    }
+    in_for_each_ = false;
+    wave_outer_ = -1;
+  };
+  try {
+    inner_->Wavefront(n, K, rec);
+  } catch (...) {
+    close(PhaseState::kFailed);
+    throw;
+  }
+  close(PhaseState::kDone);
 }
 
 void TaskRecorder::BeginStep() {

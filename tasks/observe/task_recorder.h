@@ -91,6 +91,13 @@ class TaskRecorder final : public engine::ParallelRunner {
 
   void ForEach(int n, engine::IndexFunctionRef body) override;
   int threads() const override { return inner_->threads(); }
+  // A wavefront block (ParallelRunner::Wavefront) on the inner runner, recorded as K phases of n + 1
+  // tasks, one per block step k and labelled "wavefront": index 0 the chain (with its nested
+  // phases), 1..n the items, as a pipelined step's phase; each phase's begin and end are its
+  // first task's start and its last task's end (the phases overlap; the joins are not recorded).
+  // Needs n + 1 <= max_n and K <= phase_capacity.
+  void Wavefront(int n, int K, engine::WavefrontBody& body) override;
+  void ReserveWavefront(int n, int K) override { inner_->ReserveWavefront(n, K); }
   // The recording wrapper of the inner runner's nested runner (nullptr when it has none).
   engine::ParallelRunner* Nested() override { return nested_inner_ != nullptr ? &nested_ : nullptr; }
 
@@ -165,6 +172,7 @@ class TaskRecorder final : public engine::ParallelRunner {
   int phases_in_step_ = 0;
   char label_[PhaseRecord::kLabelCapacity] = {};
   bool in_for_each_ = false;
+  std::int64_t wave_outer_ = -1;  // inside Wavefront: the phase of the chain that runs (its thread's)
   ChromeTraceWriter* trace_ = nullptr;
 };
 
