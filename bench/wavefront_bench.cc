@@ -23,6 +23,7 @@
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cstdio>
 #include <exception>
 #include <functional>
@@ -43,6 +44,43 @@ using namespace fps;
 std::string CsvDir() {
   const char* d = std::getenv("FPS_SCHEDULE_CSV_DIR");
   return d != nullptr && *d != '\0' ? std::string(d) : std::string(".");
+}
+
+class EmptyWave final : public engine::WavefrontBody {
+ public:
+  void Chain(int) override {}
+  void Item(int, int) override {}
+  void Join(int) override {}
+};
+
+// What one task of the wavefront graph costs more than one task of a ForEach phase, at one thread,
+// with empty bodies, the fastest of 20 alternated rounds each (the least disturbed): a wavefront of
+// K = 40 steps of n items (+ chain + join, with priorities) per task, W / (K (n + 2)), against the
+// phases' per task with their trigger and join taken out, (P − K E) / (K (n + 1)), P = 40 phases of
+// n + 1 tasks, E = one phase of ONE task (its trigger, join and one task: taking all of it out
+// makes the phases' task cheaper and the difference larger, so conservative). The simulator
+// charges the wavefront's one trigger and join per K steps through per_phase.
+double WavefrontExtraTaskSeconds(int n) {
+  constexpr int K = 40, kRounds = 20;
+  tasks::GraphRunner runner(n + 1, 1);
+  runner.ReserveWavefront(n, K);
+  EmptyWave body;
+  double w = 1e30, p = 1e30, e = 1e30;
+  using Clock = std::chrono::steady_clock;
+  auto secs = [](Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double>(b - a).count(); };
+  for (int r = 0; r < kRounds; ++r) {
+    const auto t0 = Clock::now();
+    runner.Wavefront(n, K, body);
+    const auto t1 = Clock::now();
+    for (int k = 0; k < K; ++k) runner.ForEach(n + 1, [](int) {});
+    const auto t2 = Clock::now();
+    for (int k = 0; k < K; ++k) runner.ForEach(1, [](int) {});
+    const auto t3 = Clock::now();
+    w = std::min(w, secs(t0, t1));
+    p = std::min(p, secs(t1, t2));
+    e = std::min(e, secs(t2, t3) / K);
+  }
+  return std::max(0.0, w / (static_cast<double>(K) * (n + 2)) - (p - K * e) / (static_cast<double>(K) * (n + 1)));
 }
 
 void BM_WavefrontPredict(benchmark::State& state) {
@@ -87,6 +125,7 @@ void BM_WavefrontPredict(benchmark::State& state) {
       int after_line = -1;   // WavefrontConfig::chain_after_line
       bool barrier = false;  // the wavefront simulator with a barrier per step
       bool split = false;    // step_split: the acceptance moved from line 0 into the chain
+      bool extra_task = false;  // step_built: the wavefront graph's own extra cost per task
     };
     std::vector<Variant> variants = {{"barrier_per_index", false, tasks::WavefrontPriority::kChainFirstIndex, false, false},
                                      {"barrier_lpt_order", false, tasks::WavefrontPriority::kChainFirstIndex, true, false}};
@@ -97,6 +136,15 @@ void BM_WavefrontPredict(benchmark::State& state) {
       variants.push_back({std::string("wavefront_") + tasks::WavefrontPriorityName(r) + "_nowake", true, r, false, true});
     }
     variants.push_back({"wavefront_chain_first_lpt_nospawn", true, tasks::WavefrontPriority::kChainFirstLpt, false, false, true});
+    // System 2: the runtime as built (§36): GraphRunner's wavefront orders chains (and joins) first,
+    // then items by step, then heaviest first (kChainFirstLpt), each task paying what its graph
+    // costs more than a phase's task, measured here with empty bodies (extra_task_s).
+    double extra_task_s = 0.0;
+    if (system == 2) {
+      extra_task_s = WavefrontExtraTaskSeconds(n);
+      variants.push_back({"wavefront_as_built", true, tasks::WavefrontPriority::kChainFirstLpt, false, false});
+      variants.back().extra_task = true;
+    }
     // The hull's acceptance of s_{n+1} (radiation memory) runs in line 0's task in this recording;
     // H(n) needs it. Conservative: H(n) waits for all of L(0, n). Split (an estimate): the
     // acceptance costs what line 0's task has above the median line; that part moves into the
@@ -123,6 +171,13 @@ void BM_WavefrontPredict(benchmark::State& state) {
       else step_split.chain[0].serial_before_s += accept;
       state.counters["accept_split_us"] = 1e6 * accept;
     }
+    // As built: each of the graph's tasks (the lines, the chain's node, the join) costs
+    // extra_task_s more than the recording's phase tasks (its nested chunks are claims, not graph
+    // tasks: they keep their costs); the efficiency stays against the serial runner's step.
+    tasks::OverlappedStep step_built = step;
+    for (double& t : step_built.tasks_s) t += extra_task_s;
+    step_built.chain_tail_s += extra_task_s;
+    step_built.serial_after_s += extra_task_s;
     double best_e16 = 0.0, best_e32 = 0.0, barrier_e16 = 0.0, barrier_e32 = 0.0, cp_step = 0.0;
     for (const Variant& v : variants) {
       for (int P = 1; P <= 128; P += P < 32 ? 1 : P < 64 ? 8 : 32) {
@@ -138,8 +193,13 @@ void BM_WavefrontPredict(benchmark::State& state) {
           c.priority = v.rule;
           c.chain_after_line = v.after_line;
           c.barrier_per_step = v.barrier;
-          r = tasks::SimulateWavefront(v.split ? step_split : step, K, c);
+          r = tasks::SimulateWavefront(v.split ? step_split : v.extra_task ? step_built : step, K, c);
           steps = K;
+          if (v.extra_task) {  // against the serial runner's step, without the graph's extra costs
+            r.serial_runner_s = K * step.SerialRunnerSeconds();
+            r.speedup = r.serial_runner_s / r.makespan_s;
+            r.efficiency = r.speedup / P;
+          }
         } else {
           tasks::SimConfig c;
           c.strategy = tasks::Strategy::kPerIndex;
@@ -152,7 +212,10 @@ void BM_WavefrontPredict(benchmark::State& state) {
                      steps, u * r.makespan_s, u * r.serial_runner_s, r.speedup, r.efficiency, u * r.critical_path_s,
                      u * r.work_bound_s, u * r.loss_serial_s, u * r.loss_overhead_s, u * r.loss_idle_s,
                      1e9 * o.per_phase_s, 1e9 * o.per_spawn_s, 1e9 * o.per_task_s, 1e9 * o.per_index_s);
-        const bool main_rule = v.wavefront && !v.nowake && !v.nospawn && !v.barrier && !v.split && v.after_line < 0;
+        const bool main_rule =
+            v.wavefront && !v.nowake && !v.nospawn && !v.barrier && !v.split && !v.extra_task && v.after_line < 0;
+        if (v.extra_task && P == 16) state.counters["as_built_E16_pct"] = 100 * r.efficiency;
+        if (v.extra_task && P == 32) state.counters["as_built_E32_pct"] = 100 * r.efficiency;
         if (main_rule && P == 16 && r.efficiency > best_e16) {
           best_e16 = r.efficiency;
           cp_step = u * r.critical_path_s;
@@ -163,6 +226,7 @@ void BM_WavefrontPredict(benchmark::State& state) {
       }
     }
     std::fclose(f);
+    if (system == 2) state.counters["wavefront_extra_task_ns"] = 1e9 * extra_task_s;
     state.counters["wavefront_E16_pct"] = 100 * best_e16;
     state.counters["wavefront_E32_pct"] = 100 * best_e32;
     state.counters["barrier_lpt_E16_pct"] = 100 * barrier_e16;
@@ -284,5 +348,28 @@ void BM_WavefrontOverhead(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_WavefrontOverhead)->ArgName("warm_s")->Arg(5)->Unit(benchmark::kMillisecond)->Iterations(1);
+
+
+// BM_WavefrontDispatch/wavefront/priorities: the runtime's own cost with empty bodies at one thread,
+// per step of 63 items (+ the chain and the join): K = 50 steps as one wavefront (with or without
+// node priorities), against 50 ForEach phases of 64 tasks (wavefront:0, the per-step runtime).
+void BM_WavefrontDispatch(benchmark::State& state) {
+  constexpr int n = 63, K = 50;
+  tasks::GraphRunner runner(n + 1, 1);
+  const bool wave = state.range(0) != 0;
+  runner.SetWavefrontPriorities(state.range(1) != 0);
+  runner.ReserveWavefront(n, K);
+  EmptyWave body;
+  for (auto _ : state) {
+    if (wave) {
+      runner.Wavefront(n, K, body);
+    } else {
+      for (int k = 0; k < K; ++k) runner.ForEach(n + 1, [](int) {});
+    }
+  }
+  state.counters["us_per_step"] =
+      benchmark::Counter(static_cast<double>(state.iterations()) * K, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_WavefrontDispatch)->Args({0, 0})->Args({1, 1})->Args({1, 0})->ArgNames({"wavefront", "priorities"})->Unit(benchmark::kMicrosecond);
 
 }  // namespace
