@@ -81,6 +81,50 @@ TEST(CoupledCli, TraceRecordsEveryTaskAndLeavesTheResultsUnchanged) {
   fs::remove_all(traced);
 }
 
+// The pipelined WkC's wavefront (analysis.coupling.wavefront, default true; docs/performance.md
+// §36): the same time series as one phase per step, at 1 and 2 threads, with blocks that end at
+// the output samples (0.5 s = 5 steps here) and with the 100-step cap (an output every 20 s =
+// 200 steps: blocks of 100); --trace records one "wavefront" phase per step.
+// text with its first `from` replaced by `to` (`from` must occur).
+std::string Replaced(const std::string& text, const std::string& from, const std::string& to) {
+  const std::size_t p = text.find(from);
+  EXPECT_NE(p, std::string::npos) << from;
+  return p == std::string::npos ? text : text.substr(0, p) + to + text.substr(p + from.size());
+}
+
+TEST(CoupledCli, ThePipelinedWavefrontGivesThePhasesTimeSeries) {
+  const std::string text = ReadFile(kDecay);
+  const std::string from = "coupling: {type: wkc, line_substeps: 1}";
+  const fs::path d = TempDir("wavefront");
+  fs::create_directories(d);
+  for (const char* interval : {"0.5", "20"}) {
+    const std::string base = Replaced(text, "output_interval_s: 0.5", std::string("output_interval_s: ") + interval);
+    const std::string phases =
+        Replaced(base, from, "coupling: {type: wkc, line_substeps: 1, pipelined: true, wavefront: false}");
+    const std::string wave = Replaced(base, from, "coupling: {type: wkc, line_substeps: 1, pipelined: true}");
+    std::ofstream(d / "phases.yaml") << phases;
+    std::ofstream(d / "wave.yaml") << wave;
+    const Result a = RunCli("run " + (d / "phases.yaml").string() + " --duration 40 --quiet --threads 1 --out " +
+                            (d / "a").string());
+    ASSERT_EQ(a.exit_code, 0) << a.out;
+    const std::string ref = ReadFile(d / "a" / "timeseries.csv");
+    for (int threads : {1, 2}) {
+      const fs::path o = d / (threads == 1 ? "w1" : "w2");
+      const Result b = RunCli("run " + (d / "wave.yaml").string() + " --duration 40 --quiet --threads " +
+                              std::to_string(threads) + " --out " + o.string() + " --trace " + (o / "t.json").string());
+      ASSERT_EQ(b.exit_code, 0) << b.out;
+      EXPECT_EQ(ReadFile(o / "timeseries.csv"), ref) << "interval " << interval << " threads " << threads;
+      const std::string trace = ReadFile(o / "t.json");
+      std::size_t phases_seen = 0;
+      for (std::size_t p = trace.find("\"name\":\"wavefront\""); p != std::string::npos;
+           p = trace.find("\"name\":\"wavefront\"", p + 1))
+        ++phases_seen;
+      EXPECT_EQ(phases_seen, 399u) << "400 steps at 0.1 s, the first one before any wavefront";
+    }
+  }
+  fs::remove_all(d);
+}
+
 TEST(CoupledCli, StaticsReportsTheHullEquilibrium) {
   const Result r = RunCli("statics " + kDecay);
   ASSERT_EQ(r.exit_code, 0) << r.out;

@@ -1,5 +1,6 @@
 #include "tasks/cli/coupled_run.h"
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <cmath>
@@ -187,10 +188,12 @@ int RunCoupled(const engine::Scenario& sc, const CoupledRunOptions& o) {
   };
   if (sys->runs_blocks()) {
     // The pipelined WkC's wavefront: the steps up to the next output sample as one graph (no
-    // barrier per step; the same bits as step by step), outputs sampled between blocks.
-    sys->ReserveBlock(static_cast<int>(std::min(out_every, steps)));
+    // barrier per step; the same bits as step by step), at most kMaxBlock of them (the graph has
+    // K (n + 2) nodes; one join per 100 steps costs nothing), outputs sampled between blocks.
+    constexpr long kMaxBlock = 100;
+    sys->ReserveBlock(static_cast<int>(std::min({out_every, steps, kMaxBlock})));
     for (long n = 0; n < steps;) {
-      const long next = std::min(steps, (n / out_every + 1) * out_every);
+      const long next = std::min({steps, (n / out_every + 1) * out_every, n + kMaxBlock});
       const int K = static_cast<int>(next - n);
       const double t_block = sys->time();
       engine::CoupledBlockReport b;
@@ -212,7 +215,7 @@ int RunCoupled(const engine::Scenario& sc, const CoupledRunOptions& o) {
       }
       n = next;
       info.steps = n;
-      sample(n * dt);
+      if (n % out_every == 0 || n == steps) sample(n * dt);
       progress.Update(n * dt);
     }
   } else {
