@@ -274,10 +274,14 @@ BENCHMARK(BM_WavefrontPredict)->ArgName("system")->Arg(1)->Arg(2)->Unit(benchmar
 //              false, the §33 runtime);
 //   wave:      StepBlock(50) on GraphRunner(64, 1): the wavefront with node priorities (the default);
 //   wave_fifo: the same without priorities (SetWavefrontPriorities(false)).
-// Counters: CPU µs per step of each, the ratios to serial (the scheduling overhead of each runtime
-// at one thread), and same_bits = 1 when the four hull tracks (the hull's position after every
+// threads:2 runs the three graph runners at 2 threads and times every turn by the wall clock (the
+// serial runner is still one thread): on this machine's two vCPUs, which give one core of
+// throughput, that shows what the runtimes' waits and spins cost when they share a core, not a
+// speedup. Counters: µs per step of each (CPU at one thread, wall at two), the ratios to serial (the
+// scheduling overhead of each runtime at one thread), and same_bits = 1 when the four hull tracks (the hull's position after every
 // turn) are bit-identical.
 void BM_WavefrontOverhead(benchmark::State& state) {
+  const int threads = static_cast<int>(state.range(1));
   constexpr int kBlock = 50, kTurns = 40;
   constexpr int kVariants = 4;
   const char* names[kVariants] = {"serial", "phases", "wave", "wave_fifo"};
@@ -291,7 +295,7 @@ void BM_WavefrontOverhead(benchmark::State& state) {
     for (int v = 0; v < kVariants; ++v) {
       engine::ParallelRunner* r = &serial;
       if (v > 0) {
-        graph[v] = std::make_unique<tasks::GraphRunner>(indices, 1);
+        graph[v] = std::make_unique<tasks::GraphRunner>(indices, threads);
         if (v == 3) graph[v]->SetWavefrontPriorities(false);
         r = graph[v].get();
       }
@@ -326,15 +330,16 @@ void BM_WavefrontOverhead(benchmark::State& state) {
     clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
     return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
   };
+  auto wall = [] { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); };
   for (auto _ : state) {
     double secs[kVariants] = {};
     bool same = true;
     for (int t = 0; t < kTurns; ++t) {
       for (int j = 0; j < kVariants; ++j) {
         const int v = (j + t) % kVariants;
-        const double c0 = cpu();
+        const double c0 = threads == 1 ? cpu() : wall();
         if (!turn(v)) state.SkipWithError("a step failed");
-        secs[v] += cpu() - c0;
+        secs[v] += (threads == 1 ? cpu() : wall()) - c0;
       }
       for (int v = 1; v < kVariants; ++v) same = same && sys[v]->hull_state().position == sys[0]->hull_state().position;
     }
@@ -347,7 +352,12 @@ void BM_WavefrontOverhead(benchmark::State& state) {
     state.counters["same_bits"] = same ? 1.0 : 0.0;
   }
 }
-BENCHMARK(BM_WavefrontOverhead)->ArgName("warm_s")->Arg(5)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_WavefrontOverhead)
+    ->Args({5, 1})
+    ->Args({5, 2})
+    ->ArgNames({"warm_s", "threads"})
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
 
 
 // BM_WavefrontDispatch/wavefront/priorities: the runtime's own cost with empty bodies at one thread,
