@@ -7,6 +7,8 @@
 //   tasks of random lengths so that steps overlap.
 // - The steps do overlap at 2 threads: an item of step 0 that waits for an item of step 1 to start
 //   is released (a barrier per step would never release it).
+// - One thread runs each step's chain first, then its items in slot order (the node priorities), and
+//   the slot order follows the measured costs, heaviest first.
 // - An exception in a task is rethrown, and the runner runs the next block normally.
 // - The chain's nested phase (HelpFirstPhase) inside the wavefront: every chunk once.
 // - StepBlock against Step: the same bits (hull track, every line's top force), on the serial
@@ -113,6 +115,64 @@ TEST(Wavefront, EveryTaskOnceAndEveryDependencyAtOneToFourThreads) {
       ++case_no;
     }
   }
+}
+
+// Start tickets in the order the tasks began (one thread: the execution order).
+class OrderBody final : public engine::WavefrontBody {
+ public:
+  OrderBody(int n, int K) : n_(n), chain_(K), item_(n * K) {}
+  void Chain(int k) override { chain_[k] = next_++; }
+  void Item(int i, int k) override { item_[k * n_ + i] = next_++; }
+  void Join(int) override {}
+  int chain(int k) const { return chain_[k]; }
+  int item(int i, int k) const { return item_[k * n_ + i]; }
+
+ private:
+  int n_, next_ = 0;
+  std::vector<int> chain_, item_;
+};
+
+TEST(Wavefront, OneThreadRunsEachStepsChainFirstThenItsItemsInSlotOrder) {
+  // The node priorities (chains first, then by step, then slot 0 first) at one thread: every ready
+  // task is in oneTBB's priority queue, so the order is exactly the priority order. The slot order
+  // is fixed here (the runner would re-sort it by measured cost every 8th block).
+  constexpr int n = 7, K = 5;
+  GraphRunner runner(n + 1, 1);
+  runner.ReserveWavefront(n, K);
+  const std::vector<int> order{4, 0, 6, 2, 5, 1, 3};
+  runner.SetWavefrontOrder(order);
+  for (int rep = 0; rep < 3; ++rep) {
+    OrderBody body(n, K);
+    runner.Wavefront(n, K, body);
+    int expect = 0;
+    for (int k = 0; k < K; ++k) {
+      EXPECT_EQ(body.chain(k), expect++) << "chain " << k;
+      for (int j = 0; j < n; ++j) EXPECT_EQ(body.item(order[static_cast<std::size_t>(j)], k), expect++) << "slot " << j << " step " << k;
+    }
+  }
+  EXPECT_EQ(runner.wavefront_order(), order);
+}
+
+class HeavyItemBody final : public engine::WavefrontBody {
+ public:
+  void Chain(int) override {}
+  void Item(int i, int) override {
+    if (i != 2) return;  // item 2 works 2 ms a step, the others nothing
+    const auto until = std::chrono::steady_clock::now() + std::chrono::milliseconds(2);
+    while (std::chrono::steady_clock::now() < until) {
+    }
+  }
+  void Join(int) override {}
+};
+
+TEST(Wavefront, TheSlotOrderFollowsTheMeasuredCostsHeaviestFirst) {
+  // The first block is timed; after it item 2 (6 ms over the block, against the ~0.1 µs of the
+  // others, whose relative order is their clock noise) has slot 0.
+  GraphRunner runner(4, 1);
+  HeavyItemBody body;
+  runner.Wavefront(3, 3, body);
+  ASSERT_EQ(runner.wavefront_order().size(), 3u);
+  EXPECT_EQ(runner.wavefront_order()[0], 2);
 }
 
 TEST(Wavefront, TheSerialDefaultIsTheReferenceOrder) {

@@ -80,6 +80,17 @@ std::int64_t NowNs() {
 
 void GraphRunner::SetWavefrontPriorities(bool on) { wave_priorities_ = on; }
 
+void GraphRunner::SetWavefrontOrder(const std::vector<int>& order) {
+  FPS_DEMAND(static_cast<int>(order.size()) == wave_n_, "order of " << order.size() << " for " << wave_n_ << " items");
+  std::vector<int> seen(order.size(), 0);
+  for (int i : order) {
+    FPS_DEMAND(i >= 0 && i < wave_n_ && seen[static_cast<std::size_t>(i)] == 0, "not a permutation: item " << i);
+    seen[static_cast<std::size_t>(i)] = 1;
+  }
+  wave_order_ = order;
+  wave_fixed_order_ = true;
+}
+
 void GraphRunner::ReserveWavefront(int n, int K) {
   FPS_DEMAND(n >= 1 && n <= max_n_ && K >= 1, "wavefront of " << n << " items (runner of " << max_n_
                                                                 << ") over " << K << " steps");
@@ -207,7 +218,7 @@ void GraphRunner::Wavefront(int n, int K, engine::WavefrontBody& body) {
     wave_done_[k].store(0, std::memory_order_relaxed);
   }
   wave_chain_step_.store(-1, std::memory_order_relaxed);
-  wave_timing_ = wave_blocks_++ % 8 == 0;
+  wave_timing_ = !wave_fixed_order_ && wave_blocks_++ % 8 == 0;
   arena_.execute([&] {
     try {
       wave_start_->try_put(flow::continue_msg());

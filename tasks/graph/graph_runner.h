@@ -49,6 +49,8 @@ class GraphRunner final : public engine::ParallelRunner {
   void SetWavefrontPriorities(bool on);
   // The wavefront's item order (slot -> item) after the last block: a diagnostic.
   const std::vector<int>& wavefront_order() const { return wave_order_; }
+  // Tests: a fixed order (a permutation of the reserved items), kept (no re-sorting by cost).
+  void SetWavefrontOrder(const std::vector<int>& order);
 
  private:
   int max_n_;
@@ -80,6 +82,7 @@ class GraphRunner final : public engine::ParallelRunner {
   std::vector<std::int64_t> wave_cost_ns_;  // per item, over the timed block
   std::vector<int> wave_sort_scratch_;
   bool wave_timing_ = false;
+  bool wave_fixed_order_ = false;
   long wave_blocks_ = 0;
 };
 
