@@ -402,6 +402,33 @@ TEST(WkcWavefront, TheRecorderKeepsEachBlockStepAsAPhaseInDependencyOrder) {
   // The accept's phase (radiation blocks beside the time-only loads) in each of the 24 wavefront
   // steps; this hull has no Morison members, so its RK4 stages start none.
   EXPECT_EQ(nested_in_wave, 24);
+  // The busy-time accounting at 2 threads: on each thread slot the items and the nested chunks
+  // never overlap (a chunk a thread serves runs before or after its items' bodies, never inside;
+  // the chain's own event contains the chunks it claims itself, so it is left out), and the busy
+  // time is at most threads × the wall time of the recorded span.
+  std::vector<std::vector<std::pair<std::int64_t, std::int64_t>>> by_slot(8);
+  std::int64_t first = -1, last = -1, busy = 0;
+  auto add = [&](const tasks::TaskEvent& e) {
+    ASSERT_TRUE(e.done());
+    ASSERT_GE(e.slot, 0);
+    ASSERT_LT(e.slot, 8);
+    by_slot[static_cast<std::size_t>(e.slot)].push_back({e.start_ns, e.end_ns});
+    first = first < 0 ? e.start_ns : std::min(first, e.start_ns);
+    last = std::max(last, e.end_ns);
+    busy += e.duration_ns();
+  };
+  for (std::int64_t q = 1; q < rec.phases_started(); ++q) {
+    const auto ev = rec.events(q);
+    for (std::size_t i = 1; i < ev.size(); ++i) add(ev[i]);
+  }
+  for (std::int64_t q = rec.oldest_nested(); q < rec.nested_started(); ++q)
+    if (rec.nested_phase(q)->outer_phase >= 1)
+      for (const tasks::TaskEvent& e : rec.nested_events(q)) add(e);
+  for (auto& v : by_slot) {
+    std::sort(v.begin(), v.end());
+    for (std::size_t k = 1; k < v.size(); ++k) ASSERT_GE(v[k].first, v[k - 1].second) << "overlap on a slot";
+  }
+  EXPECT_LE(busy, 2 * (last - first));
 }
 
 TEST(WkcWavefront, NoAllocationInTheTimeLoopOnceReserved) {
