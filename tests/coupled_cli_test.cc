@@ -39,6 +39,11 @@ TEST(CoupledCli, EveryCouplingRunsAndIsThreadCountIndependent) {
       const std::string summary = ReadFile(d / "summary.json");
       EXPECT_NE(summary.find("\"phase_times\""), std::string::npos);
       EXPECT_NE(summary.find(std::string("\"coupling\": \"") + c + "\""), std::string::npos) << summary.substr(0, 400);
+      // Strong coupling's work counts, and none for weak coupling.
+      EXPECT_EQ(summary.find("\"stc_counts\"") != std::string::npos, std::string(c) != "wkc") << c;
+      if (std::string(c) != "wkc") {
+        EXPECT_NE(summary.find("\"seabed_refreshes\""), std::string::npos);
+      }
       if (threads == 1)
         first = csv;
       else

@@ -656,6 +656,20 @@ void FloatingSystem::UpdateEnvelopes() {
   }
 }
 
+std::vector<std::pair<std::string, long>> FloatingSystem::StcCounts() const {
+  if (!strong_) return {};
+  const StcTimings& t = strong_->timings();
+  return {{"evaluations", t.evaluations},
+          {"tangents", t.tangents},
+          {"solves", t.solves},
+          {"hull_jacobians", t.hull_jacobians},
+          {"hull_loads_reused", t.hull_loads_reused},
+          {"seabed_refreshes", t.seabed_refreshes},
+          {"nested_lines", t.nested_lines},
+          {"nested_corrections", t.nested_corrections},
+          {"nested_undone", t.nested_undone}};
+}
+
 std::vector<std::pair<std::string, double>> FloatingSystem::PhaseTimes() const {
   if (prescribed_) return {{"lines_s", prescribed_lines_s_}};
   if (weak_) {

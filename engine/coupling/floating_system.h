@@ -154,6 +154,10 @@ class FloatingSystem {
 
   // Per-phase timings for summary.json (names, seconds).
   std::vector<std::pair<std::string, double>> PhaseTimes() const;
+  // Strong coupling's work counts for summary.json (StcTimings: whole-system evaluations, tangents
+  // and solves, hull Jacobians and memo hits, seabed tangent refreshes, nested line work); empty for
+  // the other couplings.
+  std::vector<std::pair<std::string, long>> StcCounts() const;
   const StrongCoupling* strong() const { return strong_.get(); }
   const WeakCoupling* weak() const { return weak_.get(); }
   WeakCoupling* weak() { return weak_.get(); }

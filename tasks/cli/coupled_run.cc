@@ -251,6 +251,12 @@ int RunCoupled(const engine::Scenario& sc, const CoupledRunOptions& o) {
     j.Key("phase_times").BeginObject();
     for (const auto& [name, secs] : sys->PhaseTimes()) j.Field(name, secs);
     j.EndObject();
+    if (const auto counts = sys->StcCounts(); !counts.empty()) {
+      // What strong coupling's Newton did (docs/performance.md §35 reads the seabed refreshes here).
+      j.Key("stc_counts").BeginObject();
+      for (const auto& [name, n] : counts) j.Field(name, n);
+      j.EndObject();
+    }
   };
   std::vector<const engine::LineEnvelope*> envelopes;
   for (int i : profiles.lines()) envelopes.push_back(&sys->envelope(i));
