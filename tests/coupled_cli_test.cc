@@ -86,7 +86,7 @@ TEST(CoupledCli, TraceRecordsEveryTaskAndLeavesTheResultsUnchanged) {
   fs::remove_all(traced);
 }
 
-// The pipelined WkC's wavefront (analysis.coupling.wavefront, default true; docs/performance.md
+// The pipelined WkC's wavefront (analysis.coupling.wavefront: true; docs/performance.md
 // §36): the same time series as one phase per step, at 1 and 2 threads, with blocks that end at
 // the output samples (0.5 s = 5 steps here) and with the 100-step cap (an output every 20 s =
 // 200 steps: blocks of 100); --trace records one "wavefront" phase per step.
@@ -106,7 +106,8 @@ TEST(CoupledCli, ThePipelinedWavefrontGivesThePhasesTimeSeries) {
     const std::string base = Replaced(text, "output_interval_s: 0.5", std::string("output_interval_s: ") + interval);
     const std::string phases =
         Replaced(base, from, "coupling: {type: wkc, line_substeps: 1, pipelined: true, wavefront: false}");
-    const std::string wave = Replaced(base, from, "coupling: {type: wkc, line_substeps: 1, pipelined: true}");
+    const std::string wave =
+        Replaced(base, from, "coupling: {type: wkc, line_substeps: 1, pipelined: true, wavefront: true}");
     std::ofstream(d / "phases.yaml") << phases;
     std::ofstream(d / "wave.yaml") << wave;
     const Result a = RunCli("run " + (d / "phases.yaml").string() + " --duration 40 --quiet --threads 1 --out " +

@@ -271,6 +271,7 @@ Scenario FourLegsPipelined() {
   Scenario sc = bench::TautSpreadScenario(4, CouplingKind::kWkc, 100.0);
   sc.analysis.dt_s = 0.01;
   sc.analysis.coupling.pipelined = true;
+  sc.analysis.coupling.wavefront = true;
   return sc;
 }
 
