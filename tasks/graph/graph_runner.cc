@@ -39,6 +39,20 @@ GraphRunner::GraphRunner(int max_n, int threads)
   });
 }
 
+// One trigger and one join of a graph in the runner's arena; an exception of a body is rethrown
+// after the graph is reset (so that the next trigger starts from clean counters).
+void GraphRunner::Trigger(flow::graph& g, flow::broadcast_node<flow::continue_msg>& start) {
+  arena_.execute([&] {
+    try {
+      start.try_put(flow::continue_msg());
+      g.wait_for_all();
+    } catch (...) {
+      g.reset();
+      throw;
+    }
+  });
+}
+
 GraphRunner::~GraphRunner() {
   arena_.execute([&] {
     if (wave_graph_) wave_graph_->wait_for_all();
@@ -58,15 +72,12 @@ void GraphRunner::ForEach(int n, engine::IndexFunctionRef body) {
   n_ = n;
   body_ = &body;
   started_.store(0, std::memory_order_relaxed);
-  arena_.execute([&] {
-    try {
-      start_->try_put(flow::continue_msg());
-      graph_->wait_for_all();
-    } catch (...) {
-      graph_->reset();
-      throw;
-    }
-  });
+  try {
+    Trigger(*graph_, *start_);
+  } catch (...) {
+    body_ = nullptr;
+    throw;
+  }
   body_ = nullptr;
 }
 
@@ -219,16 +230,12 @@ void GraphRunner::Wavefront(int n, int K, engine::WavefrontBody& body) {
   }
   wave_chain_step_.store(-1, std::memory_order_relaxed);
   wave_timing_ = !wave_fixed_order_ && wave_blocks_++ % 8 == 0;
-  arena_.execute([&] {
-    try {
-      wave_start_->try_put(flow::continue_msg());
-      wave_graph_->wait_for_all();
-    } catch (...) {
-      wave_graph_->reset();
-      wave_body_ = nullptr;
-      throw;
-    }
-  });
+  try {
+    Trigger(*wave_graph_, *wave_start_);
+  } catch (...) {
+    wave_body_ = nullptr;
+    throw;
+  }
   wave_body_ = nullptr;
   if (wave_timing_) {
     // Heaviest first, ties by index; items beyond n keep their cost 0 and sort last.

@@ -65,6 +65,8 @@ class GraphRunner final : public engine::ParallelRunner {
   std::unique_ptr<oneapi::tbb::flow::broadcast_node<oneapi::tbb::flow::continue_msg>> start_;
   std::vector<std::unique_ptr<oneapi::tbb::flow::continue_node<oneapi::tbb::flow::continue_msg>>> nodes_;
 
+  void Trigger(oneapi::tbb::flow::graph& g,
+               oneapi::tbb::flow::broadcast_node<oneapi::tbb::flow::continue_msg>& start);
   // The wavefront graph (ReserveWavefront): items k * wave_n_ + j, then the K chains, then the K joins.
   void BuildWavefront(int n, int K);
   void WaveItem(int j, int k);
