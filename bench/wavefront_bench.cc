@@ -263,28 +263,30 @@ void BM_WavefrontPredict(benchmark::State& state) {
 }
 BENCHMARK(BM_WavefrontPredict)->ArgName("system")->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->Iterations(1);
 
-// BM_WavefrontOverhead (docs/performance.md §36): what the wavefront runtime costs at one thread,
-// measured side by side in one process. Four copies of the pipelined case study (63 lines, the
-// ramp shortened to 5 s, started from the catenary, warmed up over warm_s seconds), each on its
-// own runner, advanced in turns of kBlock = 50 steps (the case study's output interval, 0.5 s: the
-// block the CLI runs as one wavefront), kTurns turns each, the order of the four rotating per turn,
+// BM_WavefrontOverhead (docs/performance.md §36, §37): what the wavefront runtimes cost, measured
+// side by side in one process. Five copies of the pipelined case study (63 lines, the ramp
+// shortened to 5 s, started from the catenary, warmed up over warm_s seconds), each on its own
+// runner, advanced in turns of kBlock = 50 steps (the case study's output interval, 0.5 s: the
+// block the CLI runs as one wavefront), kTurns turns each, the order of the five rotating per turn,
 // each turn timed by the process's CPU clock:
-//   serial:    Step() on the SerialRunner (the reference: no graph at all);
-//   phases:    Step() on GraphRunner(64, 1): one flow-graph phase a step (analysis.coupling.wavefront
-//              false, the §33 runtime);
-//   wave:      StepBlock(50) on GraphRunner(64, 1): the wavefront with node priorities (the default);
-//   wave_fifo: the same without priorities (SetWavefrontPriorities(false)).
-// threads:2 runs the three graph runners at 2 threads and times every turn by the wall clock (the
-// serial runner is still one thread): on this machine's two vCPUs, which give one core of
-// throughput, that shows what the runtimes' waits and spins cost when they share a core, not a
-// speedup. Counters: µs per step of each (CPU at one thread, wall at two), the ratios to serial (the
-// scheduling overhead of each runtime at one thread), and same_bits = 1 when the four hull tracks (the hull's position after every
-// turn) are bit-identical.
+//   serial:     Step() on the SerialRunner (the reference: no graph at all);
+//   phases:     Step() on GraphRunner(64, 1): one flow-graph phase a step (analysis.coupling.wavefront
+//               false, the §33 runtime);
+//   wave:       StepBlock(50) on GraphRunner(64, 1): the wavefront on its lanes (the default, §37);
+//   wave_graph: the same on the graph of a node per task with node priorities (§36,
+//               SetWavefrontLanes(false));
+//   wave_fifo:  that graph without priorities (SetWavefrontPriorities(false)).
+// threads:2 runs the graph runners at 2 threads and times every turn by the wall clock (the serial
+// runner is still one thread): when this machine's two vCPUs give one core of throughput, that
+// shows what the runtimes' waits and spins cost when they share a core; when they give two, the
+// speedups. Counters: µs per step of each (CPU at one thread, wall at two), the ratios to serial
+// (the scheduling overhead of each runtime at one thread), and same_bits = 1 when the five hull
+// tracks (the hull's position after every turn) are bit-identical.
 void BM_WavefrontOverhead(benchmark::State& state) {
   const int threads = static_cast<int>(state.range(1));
   constexpr int kBlock = 50, kTurns = 40;
-  constexpr int kVariants = 4;
-  const char* names[kVariants] = {"serial", "phases", "wave", "wave_fifo"};
+  constexpr int kVariants = 5;
+  const char* names[kVariants] = {"serial", "phases", "wave", "wave_graph", "wave_fifo"};
   engine::SerialRunner serial;
   std::unique_ptr<tasks::GraphRunner> graph[kVariants];
   std::unique_ptr<engine::FloatingSystem> sys[kVariants];
@@ -296,7 +298,8 @@ void BM_WavefrontOverhead(benchmark::State& state) {
       engine::ParallelRunner* r = &serial;
       if (v > 0) {
         graph[v] = std::make_unique<tasks::GraphRunner>(indices, threads);
-        if (v == 3) graph[v]->SetWavefrontPriorities(false);
+        if (v >= 3) graph[v]->SetWavefrontLanes(false);
+        if (v == 4) graph[v]->SetWavefrontPriorities(false);
         r = graph[v].get();
       }
       engine::Scenario s = sc;
@@ -349,6 +352,7 @@ void BM_WavefrontOverhead(benchmark::State& state) {
       if (v > 0) state.counters[std::string(names[v]) + "_over_serial"] = secs[v] / secs[0];
     }
     state.counters["wave_over_phases"] = secs[2] / secs[1];
+    state.counters["wave_graph_over_phases"] = secs[3] / secs[1];
     state.counters["same_bits"] = same ? 1.0 : 0.0;
   }
 }
@@ -360,18 +364,20 @@ BENCHMARK(BM_WavefrontOverhead)
     ->Iterations(1);
 
 
-// BM_WavefrontDispatch/wavefront/priorities: the runtime's own cost with empty bodies at one thread,
-// per step of 63 items (+ the chain and the join): K = 50 steps as one wavefront (with or without
-// node priorities), against 50 ForEach phases of 64 tasks (wavefront:0, the per-step runtime).
+// BM_WavefrontDispatch/runtime: the runtime's own cost with empty bodies at one thread, per step of
+// 63 items (+ the chain and the join): runtime 0, 50 ForEach phases of 64 tasks (the per-step
+// runtime); 1, K = 50 steps as one wavefront on the lanes (the default, §37); 2, on the graph of a
+// node per task with node priorities (§36); 3, that graph without priorities.
 void BM_WavefrontDispatch(benchmark::State& state) {
   constexpr int n = 63, K = 50;
   tasks::GraphRunner runner(n + 1, 1);
-  const bool wave = state.range(0) != 0;
-  runner.SetWavefrontPriorities(state.range(1) != 0);
+  const int runtime = static_cast<int>(state.range(0));
+  runner.SetWavefrontLanes(runtime == 1);
+  runner.SetWavefrontPriorities(runtime != 3);
   runner.ReserveWavefront(n, K);
   EmptyWave body;
   for (auto _ : state) {
-    if (wave) {
+    if (runtime > 0) {
       runner.Wavefront(n, K, body);
     } else {
       for (int k = 0; k < K; ++k) runner.ForEach(n + 1, [](int) {});
@@ -380,6 +386,6 @@ void BM_WavefrontDispatch(benchmark::State& state) {
   state.counters["us_per_step"] =
       benchmark::Counter(static_cast<double>(state.iterations()) * K, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
-BENCHMARK(BM_WavefrontDispatch)->Args({0, 0})->Args({1, 1})->Args({1, 0})->ArgNames({"wavefront", "priorities"})->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_WavefrontDispatch)->DenseRange(0, 3)->ArgNames({"runtime"})->Unit(benchmark::kMicrosecond);
 
 }  // namespace

@@ -1,6 +1,8 @@
 // The wavefront: K steps of the pipelined weak coupling as one dependency graph without a barrier
-// per step (ParallelRunner::Wavefront, GraphRunner's graph, WeakCoupling::StepBlock;
-// docs/performance.md §36).
+// per step (ParallelRunner::Wavefront, GraphRunner's lanes and its graph of a node per task,
+// WeakCoupling::StepBlock; docs/performance.md §36, §37). The runtime tests run on both.
+// - The lanes alone: one lane runs a whole block (progress needs no other), and owns the lines it
+//   took, so its next block takes none.
 // - The graph: every task once per block, and every dependency of the header's list held, checked
 //   from tickets drawn at each task's start and end (an atomic counter), not from the graph: at 1,
 //   2 and 4 threads, blocks of several sizes on one reserved graph (the smaller ones skip the rest),
@@ -30,6 +32,8 @@
 #include "bench/support/taut_spread.h"
 #include "engine/coupling/floating_system.h"
 #include "tasks/graph/graph_runner.h"
+#include "tasks/graph/help_first_phase.h"
+#include "tasks/graph/wavefront_lanes.h"
 #include "tasks/observe/task_recorder.h"
 #include "tests/support/allocation_counter.h"
 
@@ -101,8 +105,10 @@ class TicketBody final : public engine::WavefrontBody {
 };
 
 TEST(Wavefront, EveryTaskOnceAndEveryDependencyAtOneToFourThreads) {
-  for (int threads : {1, 2, 4}) {
+  for (int threads : {1, 2, 4})
+  for (bool lanes : {true, false}) {
     GraphRunner runner(63, threads);
+    runner.SetWavefrontLanes(lanes);
     runner.ReserveWavefront(63, 12);
     int case_no = 0;
     for (const auto& [n, K] : {std::pair{63, 12}, std::pair{5, 3}, std::pair{1, 12}, std::pair{63, 1}, std::pair{17, 7}}) {
@@ -110,7 +116,8 @@ TEST(Wavefront, EveryTaskOnceAndEveryDependencyAtOneToFourThreads) {
         TicketBody body(n, K, static_cast<unsigned>(100 * threads + 10 * case_no + rep), 20.0, 8.0);
         runner.Wavefront(n, K, body);
         const std::string e = body.Check();
-        EXPECT_TRUE(e.empty()) << "threads " << threads << " n " << n << " K " << K << ": " << e;
+        EXPECT_TRUE(e.empty()) << "threads " << threads << (lanes ? " lanes" : " graph") << " n " << n << " K " << K
+                               << ": " << e;
       }
       ++case_no;
     }
@@ -133,11 +140,14 @@ class OrderBody final : public engine::WavefrontBody {
 };
 
 TEST(Wavefront, OneThreadRunsEachStepsChainFirstThenItsItemsInSlotOrder) {
-  // The node priorities (chains first, then by step, then slot 0 first) at one thread: every ready
-  // task is in oneTBB's priority queue, so the order is exactly the priority order. The slot order
-  // is fixed here (the runner would re-sort it by measured cost every 8th block).
+  // The rule (chains first, then by step, then slot 0 first) at one thread: the one lane picks by
+  // it, and on the graph every ready task is in oneTBB's priority queue, so the order is exactly the
+  // priority order. The slot order is fixed here (the runner would re-sort it by measured cost
+  // every 8th block).
   constexpr int n = 7, K = 5;
+  for (bool lanes : {true, false}) {
   GraphRunner runner(n + 1, 1);
+  runner.SetWavefrontLanes(lanes);
   runner.ReserveWavefront(n, K);
   const std::vector<int> order{4, 0, 6, 2, 5, 1, 3};
   runner.SetWavefrontOrder(order);
@@ -147,10 +157,13 @@ TEST(Wavefront, OneThreadRunsEachStepsChainFirstThenItsItemsInSlotOrder) {
     int expect = 0;
     for (int k = 0; k < K; ++k) {
       EXPECT_EQ(body.chain(k), expect++) << "chain " << k;
-      for (int j = 0; j < n; ++j) EXPECT_EQ(body.item(order[static_cast<std::size_t>(j)], k), expect++) << "slot " << j << " step " << k;
+      for (int j = 0; j < n; ++j)
+        EXPECT_EQ(body.item(order[static_cast<std::size_t>(j)], k), expect++)
+            << "slot " << j << " step " << k << (lanes ? " lanes" : " graph");
     }
   }
   EXPECT_EQ(runner.wavefront_order(), order);
+  }
 }
 
 class HeavyItemBody final : public engine::WavefrontBody {
@@ -221,15 +234,42 @@ class ThrowingBody final : public engine::WavefrontBody {
 };
 
 TEST(Wavefront, AnExceptionIsRethrownAndTheNextBlockRuns) {
-  for (int threads : {1, 2}) {
+  for (int threads : {1, 2})
+  for (bool lanes : {true, false}) {
     GraphRunner runner(10, threads);
+    runner.SetWavefrontLanes(lanes);
     ThrowingBody bad;
     EXPECT_THROW(runner.Wavefront(10, 5, bad), std::runtime_error);
     // Item 3's steps 3 and 4 depend on the failed task: they never ran.
     EXPECT_LE(bad.ran.load(), 10 * 5 - 3);
     TicketBody good(10, 5, 3u, 5.0, 5.0);
     runner.Wavefront(10, 5, good);
-    EXPECT_EQ(good.Check(), "") << "threads " << threads;
+    EXPECT_EQ(good.Check(), "") << "threads " << threads << (lanes ? " lanes" : " graph");
+  }
+}
+
+// The lanes' progress needs one lane (wavefront_lanes.h): lane 1 of 3, run alone on this thread,
+// runs every task of the block in dependency order, taking (and then owning) the lines dealt to
+// lanes 0 and 2; its next block adopts nothing. The other lanes then find the block done.
+TEST(WavefrontLanes, OneLaneAloneRunsTheWholeBlockAndOwnsTheLinesItTook) {
+  constexpr int n = 10, K = 6;
+  HelpFirstPhase nested(3);
+  WavefrontLanes lanes(3, &nested);
+  lanes.Reserve(n, K);
+  std::vector<int> order(n);
+  for (int j = 0; j < n; ++j) order[static_cast<std::size_t>(j)] = j;
+  std::vector<std::int64_t> cost(n, 0);
+  for (int rep = 0; rep < 2; ++rep) {
+    TicketBody body(n, K, 11u + static_cast<unsigned>(rep), 0.0, 0.0);
+    lanes.Begin(n, K, &body, order.data(), n, cost.data(), false);
+    lanes.Run(1);
+    lanes.Run(0);
+    lanes.Run(2);
+    lanes.Finish();
+    EXPECT_EQ(body.Check(), "") << "block " << rep;
+    // Dealt round robin: lane 1 had items 1, 4, 7; it took the other 7 in the first block only.
+    EXPECT_EQ(lanes.adoptions(), n - 3) << "block " << rep;
+    for (int i = 0; i < n; ++i) EXPECT_EQ(lanes.owner(i), 1) << "item " << i;
   }
 }
 
@@ -251,8 +291,10 @@ class NestedChainBody final : public engine::WavefrontBody {
 };
 
 TEST(Wavefront, TheChainsNestedPhaseRunsEveryChunkOnce) {
-  for (int threads : {1, 2, 4}) {
+  for (int threads : {1, 2, 4})
+  for (bool lanes : {true, false}) {
     GraphRunner runner(20, threads);
+    runner.SetWavefrontLanes(lanes);
     for (int rep = 0; rep < 20; ++rep) {
       NestedChainBody body(runner.Nested(), 9);
       runner.Wavefront(20, 9, body);

@@ -55,6 +55,10 @@ void GraphRunner::Trigger(flow::graph& g, flow::broadcast_node<flow::continue_ms
 
 GraphRunner::~GraphRunner() {
   arena_.execute([&] {
+    if (lane_graph_) lane_graph_->wait_for_all();
+    lane_nodes_.clear();
+    lane_start_.reset();
+    lane_graph_.reset();
     if (wave_graph_) wave_graph_->wait_for_all();
     wave_nodes_.clear();
     wave_start_.reset();
@@ -92,10 +96,11 @@ std::int64_t NowNs() {
 void GraphRunner::SetWavefrontPriorities(bool on) { wave_priorities_ = on; }
 
 void GraphRunner::SetWavefrontOrder(const std::vector<int>& order) {
-  FPS_DEMAND(static_cast<int>(order.size()) == wave_n_, "order of " << order.size() << " for " << wave_n_ << " items");
+  const int m = static_cast<int>(wave_order_.size());
+  FPS_DEMAND(static_cast<int>(order.size()) == m, "order of " << order.size() << " for " << m << " items");
   std::vector<int> seen(order.size(), 0);
   for (int i : order) {
-    FPS_DEMAND(i >= 0 && i < wave_n_ && seen[static_cast<std::size_t>(i)] == 0, "not a permutation: item " << i);
+    FPS_DEMAND(i >= 0 && i < m && seen[static_cast<std::size_t>(i)] == 0, "not a permutation: item " << i);
     seen[static_cast<std::size_t>(i)] = 1;
   }
   wave_order_ = order;
@@ -105,8 +110,38 @@ void GraphRunner::SetWavefrontOrder(const std::vector<int>& order) {
 void GraphRunner::ReserveWavefront(int n, int K) {
   FPS_DEMAND(n >= 1 && n <= max_n_ && K >= 1, "wavefront of " << n << " items (runner of " << max_n_
                                                                 << ") over " << K << " steps");
+  GrowOrder(n);
+  if (wave_lanes_on_) {
+    if (!lane_graph_) BuildLanes();
+    lanes_.Reserve(n, K);  // no work unless the size is new
+    return;
+  }
   if (wave_graph_ && n <= wave_n_ && K <= wave_K_ && wave_built_priorities_ == wave_priorities_) return;
   BuildWavefront(std::max(n, wave_n_), std::max(K, wave_K_));
+}
+
+void GraphRunner::GrowOrder(int n) {
+  if (n <= static_cast<int>(wave_order_.size())) return;
+  wave_order_.resize(static_cast<std::size_t>(n));
+  for (int j = 0; j < n; ++j) wave_order_[static_cast<std::size_t>(j)] = j;
+  wave_cost_ns_.assign(static_cast<std::size_t>(n), 0);
+  wave_sort_scratch_.resize(static_cast<std::size_t>(n));
+  wave_fixed_order_ = false;
+}
+
+void GraphRunner::BuildLanes() {
+  arena_.execute([&] {
+    lane_graph_ = std::make_unique<flow::graph>();
+    lane_start_ = std::make_unique<flow::broadcast_node<flow::continue_msg>>(*lane_graph_);
+    for (int p = 0; p < threads_; ++p) {
+      lane_nodes_.push_back(std::make_unique<flow::continue_node<flow::continue_msg>>(
+          *lane_graph_, [this, p](const flow::continue_msg&) {
+            lanes_.Run(p);
+            return flow::continue_msg();
+          }));
+      flow::make_edge(*lane_start_, *lane_nodes_.back());
+    }
+  });
 }
 
 void GraphRunner::BuildWavefront(int n, int K) {
@@ -173,10 +208,7 @@ void GraphRunner::BuildWavefront(int n, int K) {
   wave_built_priorities_ = wave_priorities_;
   wave_started_ = std::make_unique<std::atomic<int>[]>(static_cast<std::size_t>(K));
   wave_done_ = std::make_unique<std::atomic<int>[]>(static_cast<std::size_t>(K));
-  wave_order_.resize(static_cast<std::size_t>(n));
-  for (int j = 0; j < n; ++j) wave_order_[static_cast<std::size_t>(j)] = j;
-  wave_cost_ns_.assign(static_cast<std::size_t>(n), 0);
-  wave_sort_scratch_.resize(static_cast<std::size_t>(n));
+  GrowOrder(n);
 }
 
 void GraphRunner::WaveItem(int j, int k) {
@@ -220,27 +252,35 @@ void GraphRunner::WaveChain(int k) {
 
 void GraphRunner::Wavefront(int n, int K, engine::WavefrontBody& body) {
   if (n <= 0 || K <= 0) return;
-  ReserveWavefront(n, K);  // no work unless the size or the priority setting is new
-  active_n_ = n;
-  active_K_ = K;
-  wave_body_ = &body;
-  for (int k = 0; k < wave_K_; ++k) {
-    wave_started_[k].store(0, std::memory_order_relaxed);
-    wave_done_[k].store(0, std::memory_order_relaxed);
-  }
-  wave_chain_step_.store(-1, std::memory_order_relaxed);
+  ReserveWavefront(n, K);  // no work unless the size, the mode or the priority setting is new
   wave_timing_ = !wave_fixed_order_ && wave_blocks_++ % 8 == 0;
-  try {
-    Trigger(*wave_graph_, *wave_start_);
-  } catch (...) {
+  if (wave_lanes_on_) {
+    lanes_.Begin(n, K, &body, wave_order_.data(), static_cast<int>(wave_order_.size()), wave_cost_ns_.data(),
+                 wave_timing_);
+    Trigger(*lane_graph_, *lane_start_);  // the lanes keep a task's exception: Finish rethrows it
+    lanes_.Finish();
+  } else {
+    active_n_ = n;
+    active_K_ = K;
+    wave_body_ = &body;
+    for (int k = 0; k < wave_K_; ++k) {
+      wave_started_[k].store(0, std::memory_order_relaxed);
+      wave_done_[k].store(0, std::memory_order_relaxed);
+    }
+    wave_chain_step_.store(-1, std::memory_order_relaxed);
+    try {
+      Trigger(*wave_graph_, *wave_start_);
+    } catch (...) {
+      wave_body_ = nullptr;
+      throw;
+    }
     wave_body_ = nullptr;
-    throw;
   }
-  wave_body_ = nullptr;
   if (wave_timing_) {
     // Heaviest first, ties by index; items beyond n keep their cost 0 and sort last.
     auto& o = wave_sort_scratch_;
-    for (int j = 0; j < wave_n_; ++j) o[static_cast<std::size_t>(j)] = j;
+    const int m = static_cast<int>(wave_order_.size());
+    for (int j = 0; j < m; ++j) o[static_cast<std::size_t>(j)] = j;
     std::sort(o.begin(), o.end(), [this](int a, int b) {
       const std::int64_t ca = wave_cost_ns_[static_cast<std::size_t>(a)], cb = wave_cost_ns_[static_cast<std::size_t>(b)];
       return ca != cb ? ca > cb : a < b;

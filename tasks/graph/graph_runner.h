@@ -20,6 +20,11 @@
 //   costs with no graph rebuilt. The order changes only the schedule, never the results.
 // SetWavefrontPriorities(false) builds the graph without priorities (oneTBB's own order; for the
 // overhead comparison in bench/wavefront_bench.cc).
+//
+// The default since session 24 is not that graph but its lanes (wavefront_lanes.h, docs §37): a
+// graph of one node per thread whose nodes pick the ready tasks themselves, by the same rule plus
+// ownership, so that a line stays on its thread from step to step. SetWavefrontLanes(false) runs
+// the graph of a node per task above instead (the comparison in bench/wavefront_bench.cc).
 #include <atomic>
 #include <cstdint>
 #include <memory>
@@ -31,6 +36,7 @@
 
 #include "engine/core/parallel_runner.h"
 #include "tasks/graph/help_first_phase.h"
+#include "tasks/graph/wavefront_lanes.h"
 
 namespace fps::tasks {
 
@@ -47,6 +53,11 @@ class GraphRunner final : public engine::ParallelRunner {
   void ReserveWavefront(int n, int K) override;
   // Before the first ReserveWavefront (or the graph is rebuilt at the next one).
   void SetWavefrontPriorities(bool on);
+  // Lanes (the default) or the graph of a node per task; takes effect at the next block.
+  void SetWavefrontLanes(bool on) { wave_lanes_on_ = on; }
+  bool wavefront_lanes() const { return wave_lanes_on_; }
+  // The lanes' diagnostics (wavefront_lanes.h): item i's owner, and the items taken from another lane.
+  const WavefrontLanes& lanes() const { return lanes_; }
   // The wavefront's item order (slot -> item) after the last block: a diagnostic.
   const std::vector<int>& wavefront_order() const { return wave_order_; }
   // Tests: a fixed order (a permutation of the reserved items), kept (no re-sorting by cost).
@@ -86,6 +97,13 @@ class GraphRunner final : public engine::ParallelRunner {
   bool wave_timing_ = false;
   bool wave_fixed_order_ = false;
   long wave_blocks_ = 0;
+  bool wave_lanes_on_ = true;
+  WavefrontLanes lanes_{threads_, &nested_};
+  void BuildLanes();
+  void GrowOrder(int n);  // the slot order and costs cover n items (identity order when it grows)
+  std::unique_ptr<oneapi::tbb::flow::graph> lane_graph_;
+  std::unique_ptr<oneapi::tbb::flow::broadcast_node<oneapi::tbb::flow::continue_msg>> lane_start_;
+  std::vector<std::unique_ptr<oneapi::tbb::flow::continue_node<oneapi::tbb::flow::continue_msg>>> lane_nodes_;
 };
 
 }  // namespace fps::tasks
