@@ -597,7 +597,9 @@ TEST(NewtonConvergenceTest, ContractionEstimateFindsTheTightRootInFewerIteration
     // Never later than the increment test (by construction); in weak coupling, where the line steps'
     // increment test binds, clearly fewer (StC's Newton is held by its residual test instead).
     EXPECT_LE(iterations[1], iterations[0]) << static_cast<int>(kind);
-    if (kind == CouplingKind::kWkc) EXPECT_LT(iterations[1], 0.8 * iterations[0]);
+    if (kind == CouplingKind::kWkc) {
+      EXPECT_LT(iterations[1], 0.8 * iterations[0]);
+    }
   }
 }
 

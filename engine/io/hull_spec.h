@@ -160,10 +160,10 @@ struct CouplingSpec {
   int line_substeps = 1;
   // WkC: the hull one step ahead of the lines, the line loads extrapolated (WeakCoupling::SetPipelined).
   bool pipelined = false;
-  // Pipelined WkC: the steps between two output samples run as one wavefront graph, without a
-  // barrier per step (WeakCoupling::StepBlock; the same bits); false: one phase per step. Off by
-  // default until its intermittent loss at 2 threads is understood (docs/performance.md §36).
-  bool wavefront = false;
+  // Pipelined WkC: the steps between two output samples run as one wavefront, without a barrier
+  // per step (WeakCoupling::StepBlock; the same bits); false: one phase per step. On by default
+  // since its lanes keep each line on its thread (docs/performance.md §37).
+  bool wavefront = true;
   OrderingKind ordering = OrderingKind::kAmd;  // StC global
   FactorKind factorization = FactorKind::kLlt;  // StC global
   bool symmetric_tangent = true;           // StC (global requires it)
