@@ -33,6 +33,7 @@ void WavefrontLanes::Reserve(int n, int K) {
     for (int i = 0; i < n; ++i) line_[static_cast<std::size_t>(i)].store(static_cast<std::uint32_t>(i % lanes_));
     reserved_n_ = n;
   }
+  scratch_.resize(static_cast<std::size_t>(2 * lanes_ * lanes_));
   if (K > reserved_K_) {
     pending_ = std::make_unique<std::atomic<int>[]>(static_cast<std::size_t>(K));
     reserved_K_ = K;
@@ -101,13 +102,15 @@ void WavefrontLanes::Run(int lane) noexcept {
         idle = 0;
         continue;
       }
-      // 3. and 4.: one pass over the slots; the lowest ready step of the lane's own items, else of
-      // the others'. Ready steps are the oldest unjoined one (base) or the next: a step s item needs
-      // Chain(s − 1), which needs Join(s − 2).
+      // 3. to 6.: one pass over the slots. Ready steps are the oldest unjoined one (base) or the
+      // next: a step s item needs Chain(s − 1), which needs Join(s − 2).
       const int chains = chains_done_.load(std::memory_order_acquire);
       const int base = joins_done_.load(std::memory_order_acquire);
-      int own = -1, other = -1, own_s = INT_MAX, other_s = INT_MAX;
-      std::uint32_t own_w = 0, other_w = 0;
+      int own_base = -1, own_later = -1, other = -1, other_s = INT_MAX;
+      std::uint32_t other_w = 0;
+      int* const count = scratch_.data() + static_cast<std::size_t>(2 * lanes_ * lane);  // base items per lane
+      int* const first = count + lanes_;                                                   // and its first
+      for (int q = 0; q < lanes_; ++q) count[q] = 0;
       for (int j = 0; j < order_n_; ++j) {
         const int i = order_[j];
         if (i >= n) continue;
@@ -115,20 +118,39 @@ void WavefrontLanes::Run(int lane) noexcept {
         if (w & kRunning) continue;
         const int s = static_cast<int>(w >> kStepShift);
         if (s >= K || s > chains) continue;  // done, or waits for Chain(s − 1)
-        if ((w & 0xffu) == me) {
-          if (s < own_s) {
-            own = i, own_s = s, own_w = w;
-            if (s == base) break;  // nothing is older
+        const int o = static_cast<int>(w & 0xffu);
+        if (o == lane) {
+          if (s == base) {
+            own_base = i;
+            break;  // 3. wins
           }
-        } else if (s < other_s) {
-          other = i, other_s = s, other_w = w;
+          if (own_later < 0) own_later = i;
+        } else {
+          if (s == base && count[o]++ == 0) first[o] = i;
+          if (s < other_s) other = i, other_s = s, other_w = w;
         }
       }
-      int i = own;
-      int s = own_s;
-      std::uint32_t w = own_w;
-      if (i < 0) i = other, s = other_s, w = other_w;
-      if (i < 0) {  // 5.
+      int i = -1, s = base;
+      std::uint32_t w = 0;
+      if (own_base >= 0) {  // 3.
+        i = own_base;
+        w = (static_cast<std::uint32_t>(base) << kStepShift) | me;
+      } else {
+        int victim = -1;  // 4.: the lane with the most base items waiting, at least 2 of them
+        for (int q = 0; q < lanes_; ++q)
+          if (q != lane && count[q] >= 2 && (victim < 0 || count[q] > count[victim])) victim = q;
+        if (victim >= 0) {
+          i = first[victim];
+          w = (static_cast<std::uint32_t>(base) << kStepShift) | static_cast<std::uint32_t>(victim);
+        } else if (own_later >= 0) {  // 5.
+          i = own_later;
+          s = base + 1;
+          w = (static_cast<std::uint32_t>(s) << kStepShift) | me;
+        } else if (other >= 0) {  // 6.
+          i = other, s = other_s, w = other_w;
+        }
+      }
+      if (i < 0) {  // 7.
         if (++idle > 512) {
           std::this_thread::yield();
         } else {
@@ -141,7 +163,7 @@ void WavefrontLanes::Run(int lane) noexcept {
                                         std::memory_order_acq_rel))
         continue;  // another lane took it first
       idle = 0;
-      if (i != own) adoptions_.fetch_add(1, std::memory_order_relaxed);
+      if ((w & 0xffu) != me) adoptions_.fetch_add(1, std::memory_order_relaxed);
       const std::int64_t t0 = timing_ ? NowNs() : 0;
       {
         TaskScope scope(nested_);

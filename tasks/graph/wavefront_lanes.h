@@ -11,13 +11,19 @@
 // owner only when an idle lane takes it (it then owns it): the affinity of the phases with the
 // wavefront's lack of a barrier.
 //
-// A lane's rule, each time it looks for work (the simulator's chain_first_lpt, with ownership):
+// A lane's rule, each time it looks for work (the simulator's chain_first_lpt: chains first, then
+// by step, then slot order, heaviest first; with ownership). The ready items are of the oldest
+// unjoined step (base: its join, and so the next chain, waits for them) or of the next one:
 //   1. the chain's published nested chunks (HelpFirstPhase::Help);
 //   2. the next chain, once the join before it is done;
-//   3. its own ready items: the lowest step first (that step's join waits for it), then slot order
-//      (heaviest first: the runner re-sorts the slots by measured cost);
-//   4. any other lane's ready item, the same order; the lane then owns that line;
-//   5. nothing: spin, and yield after a while (a preempted lane on a loaded machine).
+//   3. its own first base item in slot order (the runner re-sorts the slots by measured cost);
+//   4. else another lane's first base item, from the lane with the most of them waiting, if that is
+//      at least 2 (its owner will take one next: a lane does not move a line for nothing); the lane
+//      then owns that line;
+//   5. else its own first item of the next step;
+//   6. else any other lane's ready item (the lowest step first), which it then owns: so that a lane
+//      whose thread does not run loses its lines rather than holding the block;
+//   7. nothing: spin, and yield after a while (a preempted lane on a loaded machine).
 // An item (i, s) is ready when line i has done s steps, none of it runs, and the chain of step s − 1
 // is done. Join(s) runs on the thread that finishes the last of the n + 1 tasks it waits for (the
 // step's n items and its chain), in line with the header's dependencies, which are therefore held:
@@ -91,6 +97,7 @@ class WavefrontLanes {
   std::atomic<bool> failed_{false};
   std::exception_ptr error_;  // written by the thread that set failed_, read by Finish
   std::atomic<std::int64_t> adoptions_{0};
+  std::vector<int> scratch_;  // per lane: base items per lane and the first of them (Run's pass)
 };
 
 }  // namespace fps::tasks
