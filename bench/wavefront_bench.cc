@@ -53,16 +53,17 @@ class EmptyWave final : public engine::WavefrontBody {
   void Join(int) override {}
 };
 
-// What one task of the wavefront graph costs more than one task of a ForEach phase, at one thread,
-// with empty bodies, the fastest of 20 alternated rounds each (the least disturbed): a wavefront of
+// What one task of the wavefront (on its lanes, the default, or on the graph of a node per task)
+// costs more than one task of a ForEach phase, at one thread, with empty bodies, the fastest of 20 alternated rounds each (the least disturbed): a wavefront of
 // K = 40 steps of n items (+ chain + join, with priorities) per task, W / (K (n + 2)), against the
 // phases' per task with their trigger and join taken out, (P − K E) / (K (n + 1)), P = 40 phases of
 // n + 1 tasks, E = one phase of ONE task (its trigger, join and one task: taking all of it out
 // makes the phases' task cheaper and the difference larger, so conservative). The simulator
 // charges the wavefront's one trigger and join per K steps through per_phase.
-double WavefrontExtraTaskSeconds(int n) {
+double WavefrontExtraTaskSeconds(int n, bool lanes = true) {
   constexpr int K = 40, kRounds = 20;
   tasks::GraphRunner runner(n + 1, 1);
+  runner.SetWavefrontLanes(lanes);
   runner.ReserveWavefront(n, K);
   EmptyWave body;
   double w = 1e30, p = 1e30, e = 1e30;
@@ -125,7 +126,9 @@ void BM_WavefrontPredict(benchmark::State& state) {
       int after_line = -1;   // WavefrontConfig::chain_after_line
       bool barrier = false;  // the wavefront simulator with a barrier per step
       bool split = false;    // step_split: the acceptance moved from line 0 into the chain
-      bool extra_task = false;  // step_built: the wavefront graph's own extra cost per task
+      bool extra_task = false;  // step_built: the wavefront runtime's own extra cost per task
+      bool graph_extra = false;  // that of the graph of a node per task (step_graph), not the lanes'
+      double migration_s = 0.0;  // WavefrontConfig::migration_s
     };
     std::vector<Variant> variants = {{"barrier_per_index", false, tasks::WavefrontPriority::kChainFirstIndex, false, false},
                                      {"barrier_lpt_order", false, tasks::WavefrontPriority::kChainFirstIndex, true, false}};
@@ -136,14 +139,27 @@ void BM_WavefrontPredict(benchmark::State& state) {
       variants.push_back({std::string("wavefront_") + tasks::WavefrontPriorityName(r) + "_nowake", true, r, false, true});
     }
     variants.push_back({"wavefront_chain_first_lpt_nospawn", true, tasks::WavefrontPriority::kChainFirstLpt, false, false, true});
-    // System 2: the runtime as built (§36): GraphRunner's wavefront orders chains (and joins) first,
-    // then items by step, then heaviest first (kChainFirstLpt), each task paying what its graph
-    // costs more than a phase's task, measured here with empty bodies (extra_task_s).
-    double extra_task_s = 0.0;
+    // System 2: the runtimes as built. The lanes (§37, the default): chains first, then the oldest
+    // step with ownership (kLanes); the graph of a node per task (§36): chains first, then by step,
+    // then heaviest first (kChainFirstLpt). Each task pays what it costs more than a phase's task,
+    // measured here with empty bodies (extra_task_s, extra_graph_s). "_migrating": a line step on
+    // another core than its last costs kMigrationSeconds more (its state from the other core's
+    // cache: §37 measured 12.56 against 8.67 µs a step on this machine's two vCPUs when they did not
+    // share a cache; on a 16-core machine sharing an L3 it would be less).
+    constexpr double kMigrationSeconds = 3.9e-6;
+    double extra_task_s = 0.0, extra_graph_s = 0.0;
     if (system == 2) {
-      extra_task_s = WavefrontExtraTaskSeconds(n);
-      variants.push_back({"wavefront_as_built", true, tasks::WavefrontPriority::kChainFirstLpt, false, false});
-      variants.back().extra_task = true;
+      extra_task_s = WavefrontExtraTaskSeconds(n, true);
+      extra_graph_s = WavefrontExtraTaskSeconds(n, false);
+      for (bool graph : {false, true})
+        for (bool migrating : {false, true}) {
+          variants.push_back({std::string(graph ? "graph_as_built" : "wavefront_as_built") + (migrating ? "_migrating" : ""),
+                              true, graph ? tasks::WavefrontPriority::kChainFirstLpt : tasks::WavefrontPriority::kLanes,
+                              false, false});
+          variants.back().extra_task = true;
+          variants.back().graph_extra = graph;
+          variants.back().migration_s = migrating ? kMigrationSeconds : 0.0;
+        }
     }
     // The hull's acceptance of s_{n+1} (radiation memory) runs in line 0's task in this recording;
     // H(n) needs it. Conservative: H(n) waits for all of L(0, n). Split (an estimate): the
@@ -174,10 +190,15 @@ void BM_WavefrontPredict(benchmark::State& state) {
     // As built: each of the graph's tasks (the lines, the chain's node, the join) costs
     // extra_task_s more than the recording's phase tasks (its nested chunks are claims, not graph
     // tasks: they keep their costs); the efficiency stays against the serial runner's step.
-    tasks::OverlappedStep step_built = step;
-    for (double& t : step_built.tasks_s) t += extra_task_s;
-    step_built.chain_tail_s += extra_task_s;
-    step_built.serial_after_s += extra_task_s;
+    auto built = [&](double extra) {
+      tasks::OverlappedStep b = step;
+      for (double& t : b.tasks_s) t += extra;
+      b.chain_tail_s += extra;
+      b.serial_after_s += extra;
+      return b;
+    };
+    const tasks::OverlappedStep step_built = built(extra_task_s), step_graph = built(extra_graph_s);
+    double p2_makespan[2][2] = {};  // [graph][migrating] at 2 cores
     double best_e16 = 0.0, best_e32 = 0.0, barrier_e16 = 0.0, barrier_e32 = 0.0, cp_step = 0.0;
     for (const Variant& v : variants) {
       for (int P = 1; P <= 128; P += P < 32 ? 1 : P < 64 ? 8 : 32) {
@@ -193,7 +214,9 @@ void BM_WavefrontPredict(benchmark::State& state) {
           c.priority = v.rule;
           c.chain_after_line = v.after_line;
           c.barrier_per_step = v.barrier;
-          r = tasks::SimulateWavefront(v.split ? step_split : v.extra_task ? step_built : step, K, c);
+          c.migration_s = v.migration_s;
+          r = tasks::SimulateWavefront(
+              v.split ? step_split : v.extra_task ? (v.graph_extra ? step_graph : step_built) : step, K, c);
           steps = K;
           if (v.extra_task) {  // against the serial runner's step, without the graph's extra costs
             r.serial_runner_s = K * step.SerialRunnerSeconds();
@@ -214,8 +237,13 @@ void BM_WavefrontPredict(benchmark::State& state) {
                      1e9 * o.per_phase_s, 1e9 * o.per_spawn_s, 1e9 * o.per_task_s, 1e9 * o.per_index_s);
         const bool main_rule =
             v.wavefront && !v.nowake && !v.nospawn && !v.barrier && !v.split && !v.extra_task && v.after_line < 0;
-        if (v.extra_task && P == 16) state.counters["as_built_E16_pct"] = 100 * r.efficiency;
-        if (v.extra_task && P == 32) state.counters["as_built_E32_pct"] = 100 * r.efficiency;
+        if (v.extra_task) {
+          const std::string key = std::string(v.graph_extra ? "graph" : "as_built") + (v.migration_s > 0.0 ? "_migrating" : "");
+          if (P == 16) state.counters[key + "_E16_pct"] = 100 * r.efficiency;
+          if (P == 16 && v.migration_s > 0.0) state.counters[key + "_moves_per_step_16"] = static_cast<double>(r.migrations) / K;
+          if (P == 32) state.counters[key + "_E32_pct"] = 100 * r.efficiency;
+          if (P == 2) p2_makespan[v.graph_extra ? 1 : 0][v.migration_s > 0.0 ? 1 : 0] = r.makespan_s;
+        }
         if (main_rule && P == 16 && r.efficiency > best_e16) {
           best_e16 = r.efficiency;
           cp_step = u * r.critical_path_s;
@@ -226,7 +254,13 @@ void BM_WavefrontPredict(benchmark::State& state) {
       }
     }
     std::fclose(f);
-    if (system == 2) state.counters["wavefront_extra_task_ns"] = 1e9 * extra_task_s;
+    if (system == 2) {
+      state.counters["wavefront_extra_task_ns"] = 1e9 * extra_task_s;
+      state.counters["graph_extra_task_ns"] = 1e9 * extra_graph_s;
+      // At 2 cores, the graph's makespan over the lanes': against the measured ratio (§37).
+      state.counters["P2_graph_over_lanes"] = p2_makespan[1][0] / p2_makespan[0][0];
+      state.counters["P2_graph_over_lanes_migrating"] = p2_makespan[1][1] / p2_makespan[0][1];
+    }
     state.counters["wavefront_E16_pct"] = 100 * best_e16;
     state.counters["wavefront_E32_pct"] = 100 * best_e32;
     state.counters["barrier_lpt_E16_pct"] = 100 * barrier_e16;

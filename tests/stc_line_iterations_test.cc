@@ -95,14 +95,7 @@ TEST(StcLineIterations, SameSolutionInFewerSystemIterations) {
   const Series off = March(NestCase(0), &serial, kSteps);
   const Series on = March(NestCase(2), &serial, kSteps);
   ASSERT_EQ(off.state.size(), on.state.size());
-  const int per_step = static_cast<int>(off.state.size()) / kSteps;
-  double pos = 0.0, ten = 0.0, ten_max = 0.0;
-  for (std::size_t k = 0; k < off.state.size(); ++k) {
-    const int c = static_cast<int>(k) % per_step;
-    const double d = std::abs(off.state[k] - on.state[k]);
-    if (c < 6) pos = std::max(pos, d);
-    else ten = std::max(ten, d), ten_max = std::max(ten_max, std::abs(off.state[k]));
-  }
+  const auto [pos, ten, ten_max] = test::MaxPoseTensionDifference(off.state, on.state, kSteps);
   std::printf("line iterations off vs on, %d steps: system iterations %ld vs %ld, system evaluations %ld vs %ld; "
               "%ld line refinements (%ld line corrections); max CG/angle difference "
               "%.3e, max top-tension difference %.3e N (bound %.3e N) of %.3e N\n",

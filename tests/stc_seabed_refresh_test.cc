@@ -74,27 +74,23 @@ constexpr int kSteps = 300;  // 15 s: the ramp and 10 s of waves
 TEST(StcSeabedRefresh, SameSolutionInFewerIterations) {
   SerialRunner serial;
   const Series off = March(TouchdownCase(0.0), &serial, kSteps);
-  const Series on = March(TouchdownCase(0.1), &serial, kSteps);
-  ASSERT_EQ(off.state.size(), on.state.size());
-  const int per_step = static_cast<int>(off.state.size()) / kSteps;
-  double pos = 0.0, ten = 0.0, ten_max = 0.0;
-  for (std::size_t k = 0; k < off.state.size(); ++k) {
-    const int c = static_cast<int>(k) % per_step;
-    const double d = std::abs(off.state[k] - on.state[k]);
-    if (c < 6) pos = std::max(pos, d);
-    else ten = std::max(ten, d), ten_max = std::max(ten_max, std::abs(off.state[k]));
+  // The default, and looser thresholds (fewer refreshes, docs/performance.md §38): the same root.
+  for (double refresh : {StcOptions{}.seabed_tangent_refresh, 0.3, 1.0}) {
+    const Series on = March(TouchdownCase(refresh), &serial, kSteps);
+    ASSERT_EQ(off.state.size(), on.state.size());
+    const auto [pos, ten, ten_max] = test::MaxPoseTensionDifference(off.state, on.state, kSteps);
+    std::printf("seabed refresh off vs %.2f, %d steps: Newton iterations %ld vs %ld (%ld line refreshes), cuts %d vs %d; "
+                "max CG/angle difference %.3e, max top-tension difference %.3e N (bound %.3e N) of %.3e N\n",
+                refresh, kSteps, off.iterations, on.iterations, on.refreshes, off.cuts, on.cuts, pos, ten,
+                off.max_axial_stiffness_N_m * 1e-5, ten_max);
+    constexpr double kSameRoot_m = 1e-5;     // 10× the increment tolerance (see above)
+    const double same_tension_N = off.max_axial_stiffness_N_m * kSameRoot_m;  // (see above)
+    EXPECT_LE(pos, kSameRoot_m) << "refresh " << refresh;
+    EXPECT_LE(ten, same_tension_N) << "refresh " << refresh;
+    EXPECT_EQ(off.refreshes, 0);
+    EXPECT_GT(on.refreshes, 0) << "the case must exercise the refresh " << refresh;
+    EXPECT_LT(on.iterations, off.iterations) << "refresh " << refresh;
   }
-  std::printf("seabed refresh off vs on, %d steps: Newton iterations %ld vs %ld (%ld line refreshes), cuts %d vs %d; "
-              "max CG/angle difference %.3e, max top-tension difference %.3e N (bound %.3e N) of %.3e N\n",
-              kSteps, off.iterations, on.iterations, on.refreshes, off.cuts, on.cuts, pos, ten,
-              off.max_axial_stiffness_N_m * 1e-5, ten_max);
-  constexpr double kSameRoot_m = 1e-5;     // 10× the increment tolerance (see above)
-  const double same_tension_N = off.max_axial_stiffness_N_m * kSameRoot_m;  // (see above)
-  EXPECT_LE(pos, kSameRoot_m);
-  EXPECT_LE(ten, same_tension_N);
-  EXPECT_EQ(off.refreshes, 0);
-  EXPECT_GT(on.refreshes, 0) << "the case must exercise the refresh";
-  EXPECT_LT(on.iterations, off.iterations);
 }
 
 // The refresh decision is per line (its own nodes), the 6×6 sums in line order: the same bits on the

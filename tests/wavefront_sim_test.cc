@@ -7,6 +7,7 @@
 // respected (rebuilt here from the items' labels, not from the simulator's graph), the bounds and
 // the loss split.
 #include <algorithm>
+#include <cstdio>
 #include <map>
 #include <random>
 #include <tuple>
@@ -188,7 +189,8 @@ TEST(WavefrontSim, ScheduleRespectsEveryDependencyAndBound) {
   std::mt19937 rng(31);
   using Kd = WavefrontItem::Kind;
   const WavefrontPriority rules[] = {WavefrontPriority::kChainFirstIndex, WavefrontPriority::kChainFirstLpt,
-                                     WavefrontPriority::kStepFirstLpt, WavefrontPriority::kFifo};
+                                     WavefrontPriority::kStepFirstLpt, WavefrontPriority::kFifo,
+                                     WavefrontPriority::kLanes};
   for (int trial = 0; trial < 16; ++trial) {
     const int K = 6, lines = 1 + 5 * trial;
     std::vector<OverlappedStep> steps;
@@ -200,6 +202,8 @@ TEST(WavefrontSim, ScheduleRespectsEveryDependencyAndBound) {
           if (after_line >= 0 && (P == 5 || prio == WavefrontPriority::kStepFirstLpt)) continue;  // (time)
           WavefrontConfig w = Cores(P, prio);
           w.overheads = SomeOverheads();
+          // A migration cost on odd trials: a line item on another core than its last costs it more.
+          w.migration_s = trial % 2 == 1 ? 0.3 * steps[0].tasks_s[0] : 0.0;
           w.barrier_per_step = barrier;
           w.chain_after_line = after_line;
           const SimOverheads& o = w.overheads;
@@ -218,14 +222,22 @@ TEST(WavefrontSim, ScheduleRespectsEveryDependencyAndBound) {
           ASSERT_EQ(items.size(), expected_items) << where;
           for (const WavefrontItem& it : items) by[{it.kind, it.step, it.stage, it.index}] = it;
           ASSERT_EQ(by.size(), expected_items) << where;
-          // No core runs two items at once (an item holds its core until its spawns are made).
+          // No core runs two items at once (an item holds its core until its spawns are made). A line
+          // item costs the migration when its line's previous item (its step before; at the start
+          // core i % P, the lanes' deal) ran on another core.
           std::vector<std::vector<std::pair<double, double>>> per_core(static_cast<std::size_t>(P));
+          long migrations = 0;
           for (const WavefrontItem& it : items) {
             if (it.core < 0) continue;
             ASSERT_LT(it.core, P);
             per_core[it.core].push_back({it.start_s, it.busy_until_s});
+            double migration = 0.0;
+            if (it.kind == Kd::kLine) {
+              const int prev = it.step == 0 ? it.index % P : by.at({Kd::kLine, it.step - 1, 0, it.index}).core;
+              if (prev != it.core && w.migration_s > 0.0) migration = w.migration_s, ++migrations;
+            }
             EXPECT_NEAR(it.end_s - it.start_s,
-                        o.per_task_s + o.per_index_s +
+                        migration + o.per_task_s + o.per_index_s +
                             (it.kind == Kd::kLine           ? steps[it.step].tasks_s[it.index]
                              : it.kind == Kd::kChainChunk   ? steps[it.step].chain[it.stage].cost_s[it.index]
                              : it.kind == Kd::kChainSerial  ? steps[it.step].chain[it.stage].serial_before_s
@@ -235,6 +247,7 @@ TEST(WavefrontSim, ScheduleRespectsEveryDependencyAndBound) {
                 << where;
             EXPECT_GE(it.start_s, it.ready_s) << where;
           }
+          EXPECT_EQ(r.migrations, migrations) << where;
           for (auto& v : per_core) {
             std::sort(v.begin(), v.end());
             for (std::size_t k = 1; k < v.size(); ++k) EXPECT_GE(v[k].first, v[k - 1].second - 1e-15) << where;
@@ -313,6 +326,31 @@ TEST(WavefrontSim, ManyCoresReachTheCriticalPath) {
     EXPECT_NEAR(SimulateWavefront(s, 10, b).makespan_s, 10 * step, kRoundoff * 10 * step) << trial;
     EXPECT_LE(r.makespan_s, 10 * step * (1 + kRoundoff)) << trial;
   }
+}
+
+
+// The lanes keep their lines: 2 cores, 8 lines of equal cost, a chain of little cost, 20 steps. A
+// core has a base line of its own until its share of the step is done, so a line moves only when
+// the core that runs the chain (0.15 a step more) falls two lines behind: then the other core takes
+// one of its lines, for good. The chain-first list rule moves lines every step (a free core takes
+// the best-ranked ready line, whoever ran it last), and with a migration cost pays for it.
+TEST(WavefrontSim, TheLanesKeepTheirLinesWhereTheListRuleMovesThem) {
+  OverlappedStep s;
+  s.chain_tail_s = 0.1;
+  s.tasks_s.assign(8, 1.0);
+  s.serial_after_s = 0.05;
+  constexpr int K = 20;
+  WavefrontConfig lanes = Cores(2, WavefrontPriority::kLanes);
+  lanes.migration_s = 0.5;
+  const SimResult kept = SimulateWavefront(s, K, lanes);
+  WavefrontConfig list = Cores(2, WavefrontPriority::kChainFirstLpt);
+  list.migration_s = 0.5;
+  const SimResult moved = SimulateWavefront(s, K, list);
+  std::printf("2 cores, 8 lines, 20 steps, migration 0.5: lanes %ld migrations, makespan %.2f; list %ld, %.2f\n",
+              kept.migrations, kept.makespan_s, moved.migrations, moved.makespan_s);
+  EXPECT_LE(kept.migrations, 3);  // the balance: 20 steps × 0.15 ≈ 3 line costs, half of it moved
+  EXPECT_GE(moved.migrations, 10 * std::max(1L, kept.migrations));
+  EXPECT_GT(moved.makespan_s, kept.makespan_s);
 }
 
 }  // namespace

@@ -82,6 +82,7 @@ struct SimResult {
   double serial_part_s = 0.0;
   double loss_serial_s = 0.0, loss_overhead_s = 0.0, loss_idle_s = 0.0;  // sum: makespan − T₁/P
   double sum_max_busy_s = 0.0, sum_mean_busy_s = 0.0;                      // imbalance = ratio
+  long migrations = 0;  // SimulateWavefront: line items run on another core than their last (migration_s > 0)
 };
 
 // One step; several steps (sums of times, ratios of sums).

@@ -78,12 +78,13 @@ struct RunStats {
   double span = 0.0;     // max busy_until − t0
   double cp = 0.0;       // longest path from t0 (no per_phase)
   double busy_sum = 0.0, busy_max = 0.0;
-  long spawns = 0, items = 0;
+  long spawns = 0, items = 0, migrations = 0;
 };
 
 // Greedy list scheduling of g from t0 on P cores, every core free at t0.
+// last_core[i]: the core of line i's previous item (kept across calls: the barrier's steps).
 RunStats Run(Graph& g, int P, const SimOverheads& o, WavefrontPriority prio, std::span<const int> rank, double t0,
-             std::vector<WavefrontItem>* schedule) {
+             double migration_s, std::vector<int>& last_core, std::vector<WavefrontItem>* schedule) {
   const double tc = o.per_task_s + o.per_index_s, ps = o.per_spawn_s;
   const int N = static_cast<int>(g.nodes.size());
   RunStats r;
@@ -111,6 +112,30 @@ RunStats Run(Graph& g, int P, const SimOverheads& o, WavefrontPriority prio, std
       case WavefrontPriority::kFifo: return Key{x.ready, cls, x.step, sub, idx};
       default: return Key{0.0, cls, x.step, sub, idx};
     }
+  };
+  // kLanes: the lines not yet assigned per step, the oldest step with one (base), and per core the
+  // base lines waiting at the moment of a choice.
+  int steps_in = 0;
+  for (const Node& x : g.nodes) steps_in = std::max(steps_in, x.step + 1);
+  std::vector<int> lines_left(static_cast<std::size_t>(steps_in), 0);
+  for (const Node& x : g.nodes)
+    if (x.kind == WavefrontItem::kLine) ++lines_left[static_cast<std::size_t>(x.step)];
+  int base = 0;
+  while (base < steps_in && lines_left[static_cast<std::size_t>(base)] == 0) ++base;
+  std::vector<int> waiting(static_cast<std::size_t>(P), 0);
+  auto lanes_key = [&](int v, int c) {
+    const Node& x = g.nodes[v];
+    if (x.kind != WavefrontItem::kLine) return Key{0.0, 0, x.step, x.kind == WavefrontItem::kReduction ? 0 : 1, x.index};
+    const int owner = last_core[static_cast<std::size_t>(x.index)];
+    const int r = rank[x.index];
+    if (x.step == base) {
+      if (owner == c) return Key{0.0, 1, 0, 0, r};
+      if (owner >= 0 && waiting[static_cast<std::size_t>(owner)] >= 2)
+        return Key{0.0, 2, -waiting[static_cast<std::size_t>(owner)], owner, r};
+    } else if (owner == c) {
+      return Key{0.0, 3, x.step, 0, r};
+    }
+    return Key{0.0, 4, x.step, 0, r};
   };
   std::vector<double> free_at(static_cast<std::size_t>(P), t0), busy(static_cast<std::size_t>(P), 0.0);
   std::vector<int> running(static_cast<std::size_t>(P), -1);
@@ -171,13 +196,22 @@ RunStats Run(Graph& g, int P, const SimOverheads& o, WavefrontPriority prio, std
     int best = -1;
     Key kb{};
     double next = kInfinity;
+    const bool lanes = prio == WavefrontPriority::kLanes;
+    if (lanes) {
+      std::fill(waiting.begin(), waiting.end(), 0);
+      for (int v : pending) {
+        const Node& x = g.nodes[v];
+        const int owner = x.kind == WavefrontItem::kLine ? last_core[static_cast<std::size_t>(x.index)] : -1;
+        if (x.ready <= t && x.step == base && owner >= 0) ++waiting[static_cast<std::size_t>(owner)];
+      }
+    }
     for (std::size_t i = 0; i < pending.size(); ++i) {
       const int v = pending[i];
       if (g.nodes[v].ready > t) {
         next = std::min(next, g.nodes[v].ready);
         continue;
       }
-      const Key kv = key(v);
+      const Key kv = lanes ? lanes_key(v, c) : key(v);
       if (best < 0 || kv < kb) {
         best = static_cast<int>(i);
         kb = kv;
@@ -192,10 +226,22 @@ RunStats Run(Graph& g, int P, const SimOverheads& o, WavefrontPriority prio, std
     const int v = pending[best];
     pending[best] = pending.back();
     pending.pop_back();
+    double cost = tc + g.nodes[v].cost;
+    if (g.nodes[v].kind == WavefrontItem::kLine) {
+      int& lc = last_core[static_cast<std::size_t>(g.nodes[v].index)];
+      if (lc != c) {
+        cost += migration_s;
+        if (migration_s > 0.0) ++r.migrations;
+      }
+      lc = c;
+      int& left = lines_left[static_cast<std::size_t>(g.nodes[v].step)];
+      --left;
+      while (base < steps_in && lines_left[static_cast<std::size_t>(base)] == 0) ++base;
+    }
     running[c] = v;
     run_start[c] = t;
-    run_end[c] = t + tc + g.nodes[v].cost;
-    busy[c] += tc + g.nodes[v].cost;
+    run_end[c] = t + cost;
+    busy[c] += cost;
   }
   r.span = last - t0;
   for (double b : busy) {
@@ -213,6 +259,7 @@ const char* WavefrontPriorityName(WavefrontPriority p) {
     case WavefrontPriority::kChainFirstLpt: return "chain_first_lpt";
     case WavefrontPriority::kStepFirstLpt: return "step_first_lpt";
     case WavefrontPriority::kFifo: return "fifo";
+    case WavefrontPriority::kLanes: return "lanes";
   }
   return "?";
 }
@@ -236,7 +283,8 @@ SimResult SimulateWavefront(std::span<const OverlappedStep> steps, const Wavefro
   FPS_DEMAND(static_cast<int>(w.size()) == lines, "LPT weights for " << w.size() << " of " << lines << " lines");
   std::vector<int> order(static_cast<std::size_t>(lines)), rank(static_cast<std::size_t>(lines));
   std::iota(order.begin(), order.end(), 0);
-  const bool lpt = config.priority == WavefrontPriority::kChainFirstLpt || config.priority == WavefrontPriority::kStepFirstLpt;
+  const bool lpt = config.priority == WavefrontPriority::kChainFirstLpt || config.priority == WavefrontPriority::kStepFirstLpt ||
+                   config.priority == WavefrontPriority::kLanes;
   if (lpt) std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return w[a] > w[b]; });
   for (int k = 0; k < lines; ++k) rank[order[k]] = k;
 
@@ -244,8 +292,11 @@ SimResult SimulateWavefront(std::span<const OverlappedStep> steps, const Wavefro
   FPS_DEMAND(a < lines, "chain_after_line " << a << " of " << lines << " lines");
   SimResult r;
   for (const OverlappedStep& s : steps) r.serial_runner_s += s.SerialRunnerSeconds();
-  long spawns = 0, items = 0;
+  long spawns = 0, items = 0, migrations = 0;
   double per_phase_total = 0.0, idle = 0.0;
+  FPS_DEMAND(config.migration_s >= 0.0, "migration cost " << config.migration_s);
+  std::vector<int> last_core(static_cast<std::size_t>(lines));
+  for (int i = 0; i < lines; ++i) last_core[static_cast<std::size_t>(i)] = i % P;  // the lanes' deal
   if (config.barrier_per_step) {
     double T = 0.0;
     for (int n = 0; n < K; ++n) {
@@ -263,7 +314,7 @@ SimResult SimulateWavefront(std::span<const OverlappedStep> steps, const Wavefro
       else g.Edge(line[a], first);
       for (int k = 0; k < lines; ++k) g.initial.push_back(line[order[k]]);
       const double t0 = T + o.per_phase_s;
-      const RunStats rs = Run(g, P, o, config.priority, rank, t0, schedule);
+      const RunStats rs = Run(g, P, o, config.priority, rank, t0, config.migration_s, last_core, schedule);
       const double R = steps[n].serial_after_s;
       if (schedule != nullptr) {
         const double e = t0 + rs.span;
@@ -279,6 +330,7 @@ SimResult SimulateWavefront(std::span<const OverlappedStep> steps, const Wavefro
       idle += rs.span - rs.busy_sum / P;
       spawns += rs.spawns;
       items += rs.items;
+      migrations += rs.migrations;
     }
     r.makespan_s = T;
   } else {
@@ -315,7 +367,7 @@ SimResult SimulateWavefront(std::span<const OverlappedStep> steps, const Wavefro
       prev_tail = tail;
       prev_red = red;
     }
-    const RunStats rs = Run(g, P, o, config.priority, rank, o.per_phase_s, schedule);
+    const RunStats rs = Run(g, P, o, config.priority, rank, o.per_phase_s, config.migration_s, last_core, schedule);
     per_phase_total = o.per_phase_s;
     r.makespan_s = o.per_phase_s + rs.span;
     r.critical_path_s = o.per_phase_s + rs.cp;
@@ -325,10 +377,13 @@ SimResult SimulateWavefront(std::span<const OverlappedStep> steps, const Wavefro
     idle = rs.span - rs.busy_sum / P;
     spawns = rs.spawns;
     items = rs.items;
+    migrations = rs.migrations;
   }
   r.loss_serial_s = r.serial_part_s * (1.0 - 1.0 / P);
-  r.loss_overhead_s = per_phase_total + (spawns * o.per_spawn_s + items * (o.per_task_s + o.per_index_s)) / P;
+  r.loss_overhead_s =
+      per_phase_total + (spawns * o.per_spawn_s + items * (o.per_task_s + o.per_index_s) + migrations * config.migration_s) / P;
   r.loss_idle_s = idle;
+  r.migrations = migrations;
   r.speedup = r.makespan_s > 0.0 ? r.serial_runner_s / r.makespan_s : 0.0;
   r.efficiency = r.speedup / P;
   r.imbalance = r.sum_mean_busy_s > 0.0 ? r.sum_max_busy_s / r.sum_mean_busy_s : 1.0;

@@ -37,6 +37,9 @@
 // when serial_after_s = 0 and per_task = per_index = 0 (R is then an item of no duration); both
 // are tests in tests/wavefront_sim_test.cc. "Line order" above is the LPT order under the LPT rules.
 //
+// Migrations (WavefrontConfig::migration_s) add to the busy time of the item that migrates and are
+// counted in loss_overhead (migrations · migration_s / P), so the losses still add up.
+//
 // Outputs (SimResult): makespan; serial_runner_s = Σ_n OverlappedStep::SerialRunnerSeconds (the
 // serial runner's K steps); speedup, efficiency; critical_path_s = the longest path of the K-step
 // DAG, each item weighing per_task + per_index + its cost, plus per_spawn for a spawned item (one
@@ -63,6 +66,13 @@ enum class WavefrontPriority {
   kChainFirstLpt,    // (chain before line, step, line's LPT rank: the heaviest first)
   kStepFirstLpt,     // (step, chain before line, LPT rank): drain the oldest step first
   kFifo,             // (available time, then as kChainFirstIndex): a plain queue
+  // GraphRunner's lanes (tasks/graph/wavefront_lanes.h, docs/performance.md §37): the core takes
+  // (1) a chain item (as kChainFirstLpt), else (2) the first (LPT rank) of its own lines of the
+  // oldest step with a line not yet run (base), else (3) a base line of the core with the most of
+  // them waiting, at least 2 (the first by rank), else (4) its own next-step line, else (5) any
+  // line (lowest step, then rank). A line's owner is the core that ran its last step; at the start
+  // line i's is core i % P (the lanes' deal).
+  kLanes,
 };
 const char* WavefrontPriorityName(WavefrontPriority p);
 
@@ -81,6 +91,10 @@ struct WavefrontConfig {
   // it, so a = 0 is the conservative model of that recording (the whole of line 0's task before the
   // chain), −1 the optimistic one (the acceptance as if free of the chain).
   int chain_after_line = -1;
+  // A line's item run on another core than the line's previous item costs this much more (its
+  // state from the other core's cache; §37 measured ≈ 3.9 µs on this machine's two vCPUs when they
+  // did not share a cache). Every rule; the owner of kLanes is that previous core. 0: no such cost.
+  double migration_s = 0.0;
 };
 
 // One executed item of the schedule (for tests and replays).

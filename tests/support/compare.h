@@ -1,6 +1,7 @@
 #pragma once
 // Comparisons the tests share: bit-for-bit equality of doubles (and of hull loads, counted), and the
 // RMS difference of two time series relative to the first one's standard deviation.
+#include <algorithm>
 #include <bit>
 #include <cmath>
 #include <cstdint>
@@ -30,6 +31,28 @@ inline int DifferingDoubles(const std::vector<double>& a, const std::vector<doub
 inline int DifferingDoubles(const engine::HullLoads& a, const engine::HullLoads& b) {
   return DifferingDoubles(a.force, b.force) + DifferingDoubles(a.moment, b.moment) +
          DifferingDoubles(a.added_mass, b.added_mass);
+}
+
+// Two coupled runs' per-step records of one layout: per step 6 values of the hull's pose (CG
+// position, Euler angles), then per line its top tension. The largest pose and tension differences,
+// and the largest tension of run a.
+struct PoseTensionDifference {
+  double pose = 0.0, tension = 0.0, tension_max = 0.0;
+};
+inline PoseTensionDifference MaxPoseTensionDifference(const std::vector<double>& a, const std::vector<double>& b,
+                                                      int steps) {
+  PoseTensionDifference r;
+  const int per_step = static_cast<int>(a.size()) / steps;
+  for (std::size_t k = 0; k < a.size() && k < b.size(); ++k) {
+    const double d = std::abs(a[k] - b[k]);
+    if (static_cast<int>(k) % per_step < 6) {
+      r.pose = std::max(r.pose, d);
+    } else {
+      r.tension = std::max(r.tension, d);
+      r.tension_max = std::max(r.tension_max, std::abs(a[k]));
+    }
+  }
+  return r;
 }
 
 // Population standard deviation.
