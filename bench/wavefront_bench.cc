@@ -129,6 +129,7 @@ void BM_WavefrontPredict(benchmark::State& state) {
       bool extra_task = false;  // step_built: the wavefront runtime's own extra cost per task
       bool graph_extra = false;  // that of the graph of a node per task (step_graph), not the lanes'
       double migration_s = 0.0;  // WavefrontConfig::migration_s
+      bool follow = false;       // WavefrontConfig::lanes_follow
     };
     std::vector<Variant> variants = {{"barrier_per_index", false, tasks::WavefrontPriority::kChainFirstIndex, false, false},
                                      {"barrier_lpt_order", false, tasks::WavefrontPriority::kChainFirstIndex, true, false}};
@@ -151,13 +152,17 @@ void BM_WavefrontPredict(benchmark::State& state) {
     if (system == 2) {
       extra_task_s = WavefrontExtraTaskSeconds(n, true);
       extra_graph_s = WavefrontExtraTaskSeconds(n, false);
-      for (bool graph : {false, true})
+      // The lanes with their follow rule (the default), without it, and the graph.
+      for (int runtime : {0, 1, 2})
         for (bool migrating : {false, true}) {
-          variants.push_back({std::string(graph ? "graph_as_built" : "wavefront_as_built") + (migrating ? "_migrating" : ""),
+          const bool graph = runtime == 2;
+          variants.push_back({std::string(graph ? "graph_as_built" : "wavefront_as_built") + (runtime == 1 ? "_nofollow" : "") +
+                                  (migrating ? "_migrating" : ""),
                               true, graph ? tasks::WavefrontPriority::kChainFirstLpt : tasks::WavefrontPriority::kLanes,
                               false, false});
           variants.back().extra_task = true;
           variants.back().graph_extra = graph;
+          variants.back().follow = runtime == 0;
           variants.back().migration_s = migrating ? kMigrationSeconds : 0.0;
         }
     }
@@ -215,6 +220,7 @@ void BM_WavefrontPredict(benchmark::State& state) {
           c.chain_after_line = v.after_line;
           c.barrier_per_step = v.barrier;
           c.migration_s = v.migration_s;
+          c.lanes_follow = v.follow;
           r = tasks::SimulateWavefront(
               v.split ? step_split : v.extra_task ? (v.graph_extra ? step_graph : step_built) : step, K, c);
           steps = K;
@@ -238,11 +244,12 @@ void BM_WavefrontPredict(benchmark::State& state) {
         const bool main_rule =
             v.wavefront && !v.nowake && !v.nospawn && !v.barrier && !v.split && !v.extra_task && v.after_line < 0;
         if (v.extra_task) {
-          const std::string key = std::string(v.graph_extra ? "graph" : "as_built") + (v.migration_s > 0.0 ? "_migrating" : "");
+          const std::string key = std::string(v.graph_extra ? "graph" : "as_built") +
+                                  (!v.graph_extra && !v.follow ? "_nofollow" : "") + (v.migration_s > 0.0 ? "_migrating" : "");
           if (P == 16) state.counters[key + "_E16_pct"] = 100 * r.efficiency;
           if (P == 16 && v.migration_s > 0.0) state.counters[key + "_moves_per_step_16"] = static_cast<double>(r.migrations) / K;
           if (P == 32) state.counters[key + "_E32_pct"] = 100 * r.efficiency;
-          if (P == 2) p2_makespan[v.graph_extra ? 1 : 0][v.migration_s > 0.0 ? 1 : 0] = r.makespan_s;
+          if (P == 2 && (v.graph_extra || v.follow)) p2_makespan[v.graph_extra ? 1 : 0][v.migration_s > 0.0 ? 1 : 0] = r.makespan_s;
         }
         if (main_rule && P == 16 && r.efficiency > best_e16) {
           best_e16 = r.efficiency;
@@ -319,8 +326,8 @@ BENCHMARK(BM_WavefrontPredict)->ArgName("system")->Arg(1)->Arg(2)->Unit(benchmar
 void BM_WavefrontOverhead(benchmark::State& state) {
   const int threads = static_cast<int>(state.range(1));
   constexpr int kBlock = 50, kTurns = 40;
-  constexpr int kVariants = 5;
-  const char* names[kVariants] = {"serial", "phases", "wave", "wave_graph", "wave_fifo"};
+  constexpr int kVariants = 6;
+  const char* names[kVariants] = {"serial", "phases", "wave", "wave_graph", "wave_fifo", "wave_nofollow"};
   engine::SerialRunner serial;
   std::unique_ptr<tasks::GraphRunner> graph[kVariants];
   std::unique_ptr<engine::FloatingSystem> sys[kVariants];
@@ -332,8 +339,9 @@ void BM_WavefrontOverhead(benchmark::State& state) {
       engine::ParallelRunner* r = &serial;
       if (v > 0) {
         graph[v] = std::make_unique<tasks::GraphRunner>(indices, threads);
-        if (v >= 3) graph[v]->SetWavefrontLanes(false);
+        if (v == 3 || v == 4) graph[v]->SetWavefrontLanes(false);
         if (v == 4) graph[v]->SetWavefrontPriorities(false);
+        if (v == 5) graph[v]->SetWavefrontFollow(false);
         r = graph[v].get();
       }
       engine::Scenario s = sc;
@@ -387,6 +395,7 @@ void BM_WavefrontOverhead(benchmark::State& state) {
     }
     state.counters["wave_over_phases"] = secs[2] / secs[1];
     state.counters["wave_graph_over_phases"] = secs[3] / secs[1];
+    state.counters["wave_over_nofollow"] = secs[2] / secs[5];
     state.counters["same_bits"] = same ? 1.0 : 0.0;
   }
 }

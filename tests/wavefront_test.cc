@@ -148,6 +148,7 @@ TEST(Wavefront, OneThreadRunsEachStepsChainFirstThenItsItemsInSlotOrder) {
   for (bool lanes : {true, false}) {
   GraphRunner runner(n + 1, 1);
   runner.SetWavefrontLanes(lanes);
+  runner.SetWavefrontFollow(false);  // the lanes' follow rule reorders (the next test)
   runner.ReserveWavefront(n, K);
   const std::vector<int> order{4, 0, 6, 2, 5, 1, 3};
   runner.SetWavefrontOrder(order);
@@ -163,6 +164,34 @@ TEST(Wavefront, OneThreadRunsEachStepsChainFirstThenItsItemsInSlotOrder) {
     }
   }
   EXPECT_EQ(runner.wavefront_order(), order);
+  }
+}
+
+// The lanes' follow rule at one thread: after a line's step, the same line's next step when it is
+// ready (its chain is done), so each line runs its steps in pairs (2m, 2m + 1) with no other line's
+// step between them (only a chain that became ready: chains come first); the chain of step 2m + 1
+// needs the join of step 2m, which needs every line's step 2m, so the pair is as far as a line can
+// go. Every dependency still holds (the tickets test runs with it on).
+TEST(Wavefront, TheFollowRuleRunsEachLinesStepsInPairsAtOneThread) {
+  constexpr int n = 7, K = 6;
+  GraphRunner runner(n + 1, 1);
+  runner.ReserveWavefront(n, K);
+  for (int rep = 0; rep < 3; ++rep) {
+    OrderBody body(n, K);
+    runner.Wavefront(n, K, body);
+    std::vector<int> chain_at(n * K + K, 0);  // 1 where a start ticket is a chain's
+    for (int k = 0; k < K; ++k) chain_at[static_cast<std::size_t>(body.chain(k))] = 1;
+    for (int i = 0; i < n; ++i)
+      for (int m = 0; 2 * m + 1 < K; ++m) {
+        const int a = body.item(i, 2 * m), b = body.item(i, 2 * m + 1);
+        ASSERT_LT(a, b);
+        for (int t = a + 1; t < b; ++t)
+          EXPECT_EQ(chain_at[static_cast<std::size_t>(t)], 1)
+              << "line " << i << " steps " << 2 * m << ", " << 2 * m + 1 << ": ticket " << t << " between is an item";
+      }
+    TicketBody tickets(n, K, 5u + static_cast<unsigned>(rep), 0.0, 0.0);
+    runner.Wavefront(n, K, tickets);
+    EXPECT_EQ(tickets.Check(), "");
   }
 }
 

@@ -58,6 +58,8 @@ class GraphRunner final : public engine::ParallelRunner {
   bool wavefront_lanes() const { return wave_lanes_on_; }
   // The lanes' diagnostics (wavefront_lanes.h): item i's owner, and the items taken from another lane.
   const WavefrontLanes& lanes() const { return lanes_; }
+  // The lanes' follow rule (wavefront_lanes.h; on by default).
+  void SetWavefrontFollow(bool on) { lanes_.SetFollow(on); }
   // The wavefront's item order (slot -> item) after the last block: a diagnostic.
   const std::vector<int>& wavefront_order() const { return wave_order_; }
   // Tests: a fixed order (a permutation of the reserved items), kept (no re-sorting by cost).

@@ -91,16 +91,41 @@ bool WavefrontLanes::TryChain(int lane) {
   return true;
 }
 
+void WavefrontLanes::RunItem(int i, int s, int lane) {
+  const std::int64_t t0 = timing_ ? NowNs() : 0;
+  {
+    TaskScope scope(nested_);
+    body_->Item(i, s);
+  }
+  if (timing_) cost_ns_[i] += NowNs() - t0;  // line i's own slot: its items never overlap
+  line_[static_cast<std::size_t>(i)].store((static_cast<std::uint32_t>(s + 1) << kStepShift) | static_cast<std::uint32_t>(lane),
+                                           std::memory_order_release);
+  Done(s);
+}
+
 void WavefrontLanes::Run(int lane) noexcept {
   const auto me = static_cast<std::uint32_t>(lane);
   const int n = n_, K = K_;
   int idle = 0;
+  int last = -1;  // the line this lane ran last (follow_)
   try {
     while (joins_done_.load(std::memory_order_acquire) < K && !abort_.load(std::memory_order_acquire)) {
       nested_->Help();  // 1. a published nested phase first (help_first_phase.h)
       if (TryChain(lane)) {  // 2.
         idle = 0;
         continue;
+      }
+      if (follow_ && last >= 0) {  // the line just run, its next step, while its state is in cache
+        const int i = last;
+        last = -1;
+        auto& word = line_[static_cast<std::size_t>(i)];
+        std::uint32_t w = word.load(std::memory_order_acquire);
+        const int s = static_cast<int>(w >> kStepShift);
+        if (!(w & kRunning) && (w & 0xffu) == me && s < K && s <= chains_done_.load(std::memory_order_acquire) &&
+            word.compare_exchange_strong(w, w | kRunning, std::memory_order_acq_rel)) {
+          RunItem(i, s, lane);
+          continue;
+        }
       }
       // 3. to 6.: one pass over the slots. Ready steps are the oldest unjoined one (base) or the
       // next: a step s item needs Chain(s − 1), which needs Join(s − 2).
@@ -164,14 +189,8 @@ void WavefrontLanes::Run(int lane) noexcept {
         continue;  // another lane took it first
       idle = 0;
       if ((w & 0xffu) != me) adoptions_.fetch_add(1, std::memory_order_relaxed);
-      const std::int64_t t0 = timing_ ? NowNs() : 0;
-      {
-        TaskScope scope(nested_);
-        body_->Item(i, s);
-      }
-      if (timing_) cost_ns_[i] += NowNs() - t0;  // line i's own slot: its items never overlap
-      word.store((static_cast<std::uint32_t>(s + 1) << kStepShift) | me, std::memory_order_release);
-      Done(s);
+      RunItem(i, s, lane);
+      last = i;
     }
   } catch (...) {
     Fail();

@@ -16,6 +16,12 @@
 // unjoined step (base: its join, and so the next chain, waits for them) or of the next one:
 //   1. the chain's published nested chunks (HelpFirstPhase::Help);
 //   2. the next chain, once the join before it is done;
+//   2b. (the follow rule, on by default: SetFollow) the next step of the line it ran last, when
+//      that is ready: the line's ≈ 150 kB of state is still in this core's cache. A line can run
+//      two steps so (step k + 1 needs Chain(k), and Chain(k + 1) needs every line's step k), so at
+//      one thread each line runs its steps in pairs. Measured (docs/performance.md §37): 0.93–0.97×
+//      the time without it at one thread, 0.955–0.970× at two; simulated at 16 cores it changes
+//      E(16) by ≤ 0.1 point (the cache it keeps warm is not modelled);
 //   3. its own first base item in slot order (the runner re-sorts the slots by measured cost);
 //   4. else another lane's first base item, from the lane with the most of them waiting, if that is
 //      at least 2 (its owner will take one next: a lane does not move a line for nothing); the lane
@@ -66,6 +72,8 @@ class WavefrontLanes {
   void Finish();
 
   int lanes() const { return lanes_; }
+  // After an item, the same line's next step first when it is ready (its state still in cache).
+  void SetFollow(bool on) { follow_ = on; }
   // Item i's owner lane after the last block (a diagnostic for tests).
   int owner(int i) const { return static_cast<int>(line_[static_cast<std::size_t>(i)].load() & 0xffu); }
   // Items taken from another lane over the runner's life (a diagnostic: how often lines moved).
@@ -75,6 +83,8 @@ class WavefrontLanes {
   static constexpr std::uint32_t kRunning = 1u << 8;
   static constexpr int kStepShift = 9;
   bool TryChain(int lane);
+  // Runs claimed item (i, s) on this lane and ends it.
+  void RunItem(int i, int s, int lane);
   // Ends one of the tasks Join(s) waits for; the last one runs it.
   void Done(int s);
   void Fail() noexcept;
@@ -88,6 +98,7 @@ class WavefrontLanes {
   int order_n_ = 0;
   std::int64_t* cost_ns_ = nullptr;
   bool timing_ = false;
+  bool follow_ = true;
   std::unique_ptr<std::atomic<std::uint32_t>[]> line_;  // per item: the word above
   std::unique_ptr<std::atomic<int>[]> pending_;         // per step: tasks Join(s) still waits for
   alignas(64) std::atomic<int> chains_claimed_{0};

@@ -95,6 +95,11 @@ struct WavefrontConfig {
   // state from the other core's cache; §37 measured ≈ 3.9 µs on this machine's two vCPUs when they
   // did not share a cache). Every rule; the owner of kLanes is that previous core. 0: no such cost.
   double migration_s = 0.0;
+  // kLanes with the follow rule (WavefrontLanes::SetFollow): after a line item the core takes that
+  // line's next step first when it is ready (after a chain item, before its other lines). Costs
+  // unchanged: the cache the rule keeps warm is not modelled, only what the order does to the
+  // schedule.
+  bool lanes_follow = false;
 };
 
 // One executed item of the schedule (for tests and replays).
