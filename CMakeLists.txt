@@ -96,6 +96,18 @@ if(FPS_BUILD_TESTS)
   endforeach()
 endif()
 
+# --- ThreadSanitizer checks of the lock-free runtimes (off by default: a build of their own) ------
+option(FPS_TSAN_CHECKS "Build and register the ThreadSanitizer checks in tests/tsan" OFF)
+if(FPS_TSAN_CHECKS AND FPS_BUILD_TESTS)
+  add_executable(wavefront_lanes_tsan tests/tsan/wavefront_lanes_tsan.cc tasks/graph/wavefront_lanes.cc
+                                      tasks/graph/help_first_phase.cc engine/core/error.cc)
+  target_include_directories(wavefront_lanes_tsan PRIVATE ${CMAKE_SOURCE_DIR})
+  target_compile_options(wavefront_lanes_tsan PRIVATE -fsanitize=thread -O1 -g)
+  target_link_options(wavefront_lanes_tsan PRIVATE -fsanitize=thread)
+  add_test(NAME WavefrontLanesTsan COMMAND wavefront_lanes_tsan)
+  set_tests_properties(WavefrontLanesTsan PROPERTIES ENVIRONMENT "TSAN_OPTIONS=halt_on_error=1 exitcode=66")
+endif()
+
 # --- benchmarks ---------------------------------------------------------------------------------
 if(FPS_BUILD_BENCH)
   find_package(benchmark REQUIRED)

@@ -123,7 +123,8 @@ void WavefrontLanes::Run(int lane) noexcept {
         const int s = static_cast<int>(w >> kStepShift);
         if (!(w & kRunning) && (w & 0xffu) == me && s < K && s <= chains_done_.load(std::memory_order_acquire) &&
             word.compare_exchange_strong(w, w | kRunning, std::memory_order_acq_rel)) {
-          RunItem(i, s, lane);
+          idle = 0;
+          RunItem(i, s, lane);  // (its step after is not ready: it needs the chain after the next join)
           continue;
         }
       }
