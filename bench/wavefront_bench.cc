@@ -130,6 +130,7 @@ void BM_WavefrontPredict(benchmark::State& state) {
       bool graph_extra = false;  // that of the graph of a node per task (step_graph), not the lanes'
       double migration_s = 0.0;  // WavefrontConfig::migration_s
       bool follow = false;       // WavefrontConfig::lanes_follow
+      bool chain_owner = false;  // WavefrontConfig::lanes_chain_owner (what-if)
     };
     std::vector<Variant> variants = {{"barrier_per_index", false, tasks::WavefrontPriority::kChainFirstIndex, false, false},
                                      {"barrier_lpt_order", false, tasks::WavefrontPriority::kChainFirstIndex, true, false}};
@@ -152,6 +153,12 @@ void BM_WavefrontPredict(benchmark::State& state) {
     if (system == 2) {
       extra_task_s = WavefrontExtraTaskSeconds(n, true);
       extra_graph_s = WavefrontExtraTaskSeconds(n, false);
+      // What-if: the lanes with a chain owner (WavefrontConfig::lanes_chain_owner), with the migration cost.
+      variants.push_back({"wavefront_chain_owner_migrating", true, tasks::WavefrontPriority::kLanes, false, false});
+      variants.back().extra_task = true;
+      variants.back().follow = true;
+      variants.back().chain_owner = true;
+      variants.back().migration_s = kMigrationSeconds;
       // The lanes with their follow rule (the default), without it, and the graph.
       for (int runtime : {0, 1, 2})
         for (bool migrating : {false, true}) {
@@ -221,6 +228,7 @@ void BM_WavefrontPredict(benchmark::State& state) {
           c.barrier_per_step = v.barrier;
           c.migration_s = v.migration_s;
           c.lanes_follow = v.follow;
+          c.lanes_chain_owner = v.chain_owner;
           r = tasks::SimulateWavefront(
               v.split ? step_split : v.extra_task ? (v.graph_extra ? step_graph : step_built) : step, K, c);
           steps = K;
@@ -243,7 +251,10 @@ void BM_WavefrontPredict(benchmark::State& state) {
                      1e9 * o.per_phase_s, 1e9 * o.per_spawn_s, 1e9 * o.per_task_s, 1e9 * o.per_index_s);
         const bool main_rule =
             v.wavefront && !v.nowake && !v.nospawn && !v.barrier && !v.split && !v.extra_task && v.after_line < 0;
-        if (v.extra_task) {
+        if (v.chain_owner) {
+          if (P == 16) state.counters["chain_owner_migrating_E16_pct"] = 100 * r.efficiency;
+          if (P == 16) state.counters["chain_owner_migrating_moves_per_step_16"] = static_cast<double>(r.migrations) / K;
+        } else if (v.extra_task) {
           const std::string key = std::string(v.graph_extra ? "graph" : "as_built") +
                                   (!v.graph_extra && !v.follow ? "_nofollow" : "") + (v.migration_s > 0.0 ? "_migrating" : "");
           if (P == 16) state.counters[key + "_E16_pct"] = 100 * r.efficiency;

@@ -205,6 +205,7 @@ TEST(WavefrontSim, ScheduleRespectsEveryDependencyAndBound) {
           // A migration cost on odd trials: a line item on another core than its last costs it more.
           w.migration_s = trial % 2 == 1 ? 0.3 * steps[0].tasks_s[0] : 0.0;
           w.lanes_follow = trial % 4 >= 2;  // the lanes' follow rule on half the trials (others ignore it)
+          w.lanes_chain_owner = trial % 8 >= 4;  // and the chain-owner what-if on half
           w.barrier_per_step = barrier;
           w.chain_after_line = after_line;
           const SimOverheads& o = w.overheads;

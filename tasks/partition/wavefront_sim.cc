@@ -84,7 +84,8 @@ struct RunStats {
 // Greedy list scheduling of g from t0 on P cores, every core free at t0.
 // last_core[i]: the core of line i's previous item (kept across calls: the barrier's steps).
 RunStats Run(Graph& g, int P, const SimOverheads& o, WavefrontPriority prio, std::span<const int> rank, double t0,
-             double migration_s, bool follow, std::vector<int>& last_core, std::vector<WavefrontItem>* schedule) {
+             double migration_s, bool follow, bool chain_owner, std::vector<int>& last_core,
+             std::vector<WavefrontItem>* schedule) {
   const double tc = o.per_task_s + o.per_index_s, ps = o.per_spawn_s;
   const int N = static_cast<int>(g.nodes.size());
   RunStats r;
@@ -124,9 +125,14 @@ RunStats Run(Graph& g, int P, const SimOverheads& o, WavefrontPriority prio, std
   while (base < steps_in && lines_left[static_cast<std::size_t>(base)] == 0) ++base;
   std::vector<int> waiting(static_cast<std::size_t>(P), 0);
   std::vector<int> last_line(static_cast<std::size_t>(P), -1), last_step(static_cast<std::size_t>(P), -1);  // follow
+  int owner_core = 0;  // chain_owner: the core of the chain's last serial item
   auto lanes_key = [&](int v, int c) {
     const Node& x = g.nodes[v];
-    if (x.kind != WavefrontItem::kLine) return Key{0.0, 0, x.step, x.kind == WavefrontItem::kReduction ? 0 : 1, x.index};
+    if (x.kind != WavefrontItem::kLine) {
+      const bool serial = x.kind == WavefrontItem::kChainSerial || x.kind == WavefrontItem::kChainTail;
+      return Key{0.0, chain_owner && serial && c != owner_core ? 6 : 0, x.step,
+                 x.kind == WavefrontItem::kReduction ? 0 : 1, x.index};
+    }
     const int owner = last_core[static_cast<std::size_t>(x.index)];
     const int r = rank[x.index];
     if (follow && x.index == last_line[static_cast<std::size_t>(c)] && x.step == last_step[static_cast<std::size_t>(c)] + 1)
@@ -230,6 +236,7 @@ RunStats Run(Graph& g, int P, const SimOverheads& o, WavefrontPriority prio, std
     pending[best] = pending.back();
     pending.pop_back();
     double cost = tc + g.nodes[v].cost;
+    if (g.nodes[v].kind == WavefrontItem::kChainSerial || g.nodes[v].kind == WavefrontItem::kChainTail) owner_core = c;
     if (g.nodes[v].kind == WavefrontItem::kLine) {
       int& lc = last_core[static_cast<std::size_t>(g.nodes[v].index)];
       if (lc != c) {
@@ -319,7 +326,7 @@ SimResult SimulateWavefront(std::span<const OverlappedStep> steps, const Wavefro
       else g.Edge(line[a], first);
       for (int k = 0; k < lines; ++k) g.initial.push_back(line[order[k]]);
       const double t0 = T + o.per_phase_s;
-      const RunStats rs = Run(g, P, o, config.priority, rank, t0, config.migration_s, config.lanes_follow, last_core, schedule);
+      const RunStats rs = Run(g, P, o, config.priority, rank, t0, config.migration_s, config.lanes_follow, config.lanes_chain_owner, last_core, schedule);
       const double R = steps[n].serial_after_s;
       if (schedule != nullptr) {
         const double e = t0 + rs.span;
@@ -372,7 +379,7 @@ SimResult SimulateWavefront(std::span<const OverlappedStep> steps, const Wavefro
       prev_tail = tail;
       prev_red = red;
     }
-    const RunStats rs = Run(g, P, o, config.priority, rank, o.per_phase_s, config.migration_s, config.lanes_follow, last_core, schedule);
+    const RunStats rs = Run(g, P, o, config.priority, rank, o.per_phase_s, config.migration_s, config.lanes_follow, config.lanes_chain_owner, last_core, schedule);
     per_phase_total = o.per_phase_s;
     r.makespan_s = o.per_phase_s + rs.span;
     r.critical_path_s = o.per_phase_s + rs.cp;

@@ -100,6 +100,10 @@ struct WavefrontConfig {
   // unchanged: the cache the rule keeps warm is not modelled, only what the order does to the
   // schedule.
   bool lanes_follow = false;
+  // kLanes, a what-if (not the runtime): the chain's serial parts and tail go to the core that ran
+  // the chain's last serial item (at first core 0) whenever it is free; another core takes one only
+  // when it has nothing else to do. Its chunks and the reductions stay anyone's, first.
+  bool lanes_chain_owner = false;
 };
 
 // One executed item of the schedule (for tests and replays).
