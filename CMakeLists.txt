@@ -37,6 +37,11 @@ configure_file(engine/core/version.h.in ${CMAKE_BINARY_DIR}/generated/fps/versio
 # --- fps_engine: numerics and physics; never TBB -------------------------------------------------
 file(GLOB_RECURSE FPS_ENGINE_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/engine/*.cc)
 add_library(fps_engine STATIC ${FPS_ENGINE_SOURCES})
+# The truss kernel's square roots (engine/line/truss_element.cc, SqrtLanes) as the vector sqrt of
+# each instruction set it is compiled for: without errno semantics GCC vectorises std::sqrt instead
+# of calling libm per lane (no function attribute or pragma turns errno off in GCC 12). sqrt is
+# correctly rounded in every width: the same bits. Nothing in that file reads errno.
+set_source_files_properties(${CMAKE_SOURCE_DIR}/engine/line/truss_element.cc PROPERTIES COMPILE_OPTIONS -fno-math-errno)
 target_include_directories(fps_engine PUBLIC ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/generated
                                              ${CHOLMOD_INCLUDE_DIR})
 target_link_libraries(fps_engine PUBLIC Eigen3::Eigen yaml-cpp ${CHOLMOD_LIBRARY}

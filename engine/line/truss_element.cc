@@ -193,20 +193,22 @@ struct TangentScratch {
       drag_n_s[kL], s_scale[kL], hi[kL], e_a1[kL], e_a2[kL], mass[kL], added_n[kL], added_t[kL];
 };
 
-// sqrt of every lane of x, in place, by the SSE2 instruction (correctly rounded: the bits of
-// std::sqrt; in the AVX variants it is VEX-encoded), not the libm call std::sqrt becomes under errno
-// semantics, which GCC does not vectorise (and no per-function option turns errno off in GCC 12).
+// sqrt of every lane of x, in place, vectorised at the width of the variant it is inlined into
+// (correctly rounded in every width: the bits of std::sqrt). CMakeLists.txt compiles this file with
+// -fno-math-errno, without which std::sqrt is a libm call per lane that GCC does not vectorise (and
+// no per-function option turns errno off in GCC 12); before, two lanes at a time by the SSE2
+// instruction.
 [[gnu::always_inline]] inline void SqrtLanes(double* x) {
-#if defined(__x86_64__) && defined(__GNUC__)
-  for (int l = 0; l < kL; l += 2) _mm_storeu_pd(x + l, _mm_sqrt_pd(_mm_loadu_pd(x + l)));
-#else
   for (int l = 0; l < kL; ++l) x[l] = std::sqrt(x[l]);
-#endif
 }
 
-// Per-lane values handed between the residual pass's loops (split where a square root is taken).
+// Per-lane values handed between the residual pass's loops (split where a square root is taken):
+// the third loop reads the unit vector, the axial relative velocity and its normal part the second
+// computed, instead of computing them again (the same operations, once: the same bits, three
+// divisions and 19 other operations fewer per element).
 struct ResidualScratch {
   double len[kL], urn_norm[kL];
+  double e[3][kL], s[kL], urn[3][kL];
 };
 
 // The residual pass: TrussResult per lane, and (kTangent) the tangent's per-lane quantities.
@@ -230,12 +232,14 @@ template <bool kTangent>
     const double s = Dot3(ur0, ur1, ur2, e0, e1, e2);
     const double urn0 = ur0 - s * e0, urn1 = ur1 - s * e1, urn2 = ur2 - s * e2;
     r.urn_norm[l] = Dot3(urn0, urn1, urn2, urn0, urn1, urn2);
+    r.e[0][l] = e0, r.e[1][l] = e1, r.e[2][l] = e2;
+    r.s[l] = s;
+    r.urn[0][l] = urn0, r.urn[1][l] = urn1, r.urn[2][l] = urn2;
   }
   SqrtLanes(r.urn_norm);
   for (int l = 0; l < kL; ++l) {
-    const double dx0 = b->x2[0][l] - b->x1[0][l], dx1 = b->x2[1][l] - b->x1[1][l], dx2 = b->x2[2][l] - b->x1[2][l];
     const double len = r.len[l];
-    const double e0 = dx0 / len, e1 = dx1 / len, e2 = dx2 / len;
+    const double e0 = r.e[0][l], e1 = r.e[1][l], e2 = r.e[2][l];
     const double L0 = in->L0[l];
     // N = EA eps + c deps/dt
     const double dv0 = b->v2[0][l] - b->v1[0][l], dv1 = b->v2[1][l] - b->v1[1][l], dv2 = b->v2[2][l] - b->v1[2][l];
@@ -244,12 +248,9 @@ template <bool kTangent>
     const double N_raw = in->EA[l] * strain + in->c_axial[l] * strain_rate;
     const bool slack = (in->cable[l] != 0.0) & (N_raw < 0.0);
     const double N = slack ? 0.0 : N_raw;
-    // Morison (u_r and its normal part recomputed: the same operations as in the loop above)
-    const double ur0 = in->ufm[0][l] - 0.5 * (b->v1[0][l] + b->v2[0][l]);
-    const double ur1 = in->ufm[1][l] - 0.5 * (b->v1[1][l] + b->v2[1][l]);
-    const double ur2 = in->ufm[2][l] - 0.5 * (b->v1[2][l] + b->v2[2][l]);
-    const double s = Dot3(ur0, ur1, ur2, e0, e1, e2);
-    const double urn0 = ur0 - s * e0, urn1 = ur1 - s * e1, urn2 = ur2 - s * e2;
+    // Morison: u_r's axial part s and normal part u_rn from the loop above
+    const double s = r.s[l];
+    const double urn0 = r.urn[0][l], urn1 = r.urn[1][l], urn2 = r.urn[2][l];
     const double urn_norm = r.urn_norm[l];
     const double drag_n = in->drag_n[l], drag_t = in->drag_t[l];
     const double dnu = drag_n * urn_norm;
