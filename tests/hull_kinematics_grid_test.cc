@@ -1,6 +1,7 @@
 // The hull's Morison strips on the wave kinematics time grid (issue 7, MorisonHull::EnableTimeGrid,
 // key environment.waves.kinematics_interval_s): the water-plane elevation of every item and the wave
-// u, a of the fully submerged strips summed at T_k = k Δ only and cubic-Hermite interpolated between.
+// u, a of the fully submerged strips and closed caps (caps since session 25) summed at T_k = k Δ only
+// and cubic-Hermite interpolated between.
 //  - Δ = 0 (the default) builds no grid, and the callers that must not use the grid (statics,
 //    hydrostatics, the hydrostatic stiffness, the still-water matrices) give the per-call bits;
 //  - a hull at a fixed pose in a regular wave: per strip |δu|, |δa| and the buoyancy change from δη
@@ -182,6 +183,7 @@ struct FixedPoseErrors {
   double u_abs = 0, a_abs = 0;  // the same, absolute (for the order)
   double fz = 0, fz_abs = 0;  // buoyancy |δF_z| / bound, absolute
   int on_grid_min = 1 << 30;  // fewest strips on the grid in any evaluation
+  int caps_on_grid_min = 1 << 30;  // fewest closed caps on the grid in any evaluation
 };
 
 // The hull at rest at its pose over two wave periods (past any ramp), evaluated every dt_eval (not
@@ -227,6 +229,25 @@ FixedPoseErrors FixedPose(Stretching stretching, double interval_s) {
     }
     EXPECT_LE(k, n_strips);
     e.on_grid_min = std::min(e.on_grid_min, on);
+    // The closed caps under the water plane, on the grid at their disc centres (item n_strips + 2 j
+    // + end): the same bound at the centre's depth.
+    int caps_on = 0;
+    for (int j = 0; j < static_cast<int>(kin.grid->members().size()); ++j) {
+      const HullMemberSpec& m = kin.grid->members()[j];
+      for (int end = 0; end < 2; ++end) {
+        const int item = n_strips + 2 * j + end;
+        if (!kin.grid->item_on_grid(item)) continue;
+        ++caps_on;
+        const Vec3 c = pose.position + (end == 0 ? m.end_a_body_m : m.end_b_body_m);
+        const double amp_u = w.a * w.omega * w.C(c.z());
+        const double du = (kin.grid->item_fluid_velocity()[item] - kin.exact->item_fluid_velocity()[item]).norm();
+        const double da =
+            (kin.grid->item_fluid_acceleration()[item] - kin.exact->item_fluid_acceleration()[item]).norm();
+        e.u = std::max(e.u, du / (amp_u * (herm + kRoundOff)));
+        e.a = std::max(e.a, da / (amp_u * w.omega * (herm + kRoundOff)));
+      }
+    }
+    e.caps_on_grid_min = std::min(e.caps_on_grid_min, caps_on);
     HullLoads bg, be;
     buoy.grid->Add(pose, ctx, bg);
     buoy.exact->Add(pose, ctx, be);
@@ -250,6 +271,8 @@ TEST(HullKinematicsGrid, FixedPoseWithinTheHermiteBound) {
       EXPECT_LE(e.fz, 1.0);
       // The pontoon's 20, the brace's 8 and the column's strips below the troughs (z < -3 m: 10).
       EXPECT_GE(e.on_grid_min, 20 + 8 + 10);
+      // Every closed cap is under water here: the pontoon's two, the brace's two, the column's keel.
+      EXPECT_EQ(e.caps_on_grid_min, 5);
       // Not a test that cannot fail: the error is of the bound's size, not far below it.
       EXPECT_GT(e.u, 0.3);
       EXPECT_GT(e.fz, 0.3);
@@ -321,7 +344,7 @@ TEST(HullKinematicsGrid, PrescribedMotionWithinTheMotionBound) {
     const double herm = e4 * std::pow(iv, 4) / 384.0;
     const double motion_term = std::sqrt(2.0) * w.k * (0.25 * v * iv + 0.5 * ap * iv * iv * (1.0 + 0.25 * w.omega * iv));
     double worst_u = 0, worst_a = 0, v_seen = 0;
-    int on_min = 1 << 30;
+    int on_min = 1 << 30, caps_min = 1 << 30;
     const double t0 = 30.0;
     for (int n = 0; n < static_cast<int>(2.0 * kTm_s / kDt_s); ++n) {
       const double tn = t0 + n * kDt_s;
@@ -350,16 +373,35 @@ TEST(HullKinematicsGrid, PrescribedMotionWithinTheMotionBound) {
           }
         }
         on_min = std::min(on_min, on);
+        int caps_on = 0;
+        for (int jm = 0; jm < static_cast<int>(s.grid->members().size()); ++jm) {
+          const HullMemberSpec& m = s.grid->members()[jm];
+          for (int end = 0; end < 2; ++end) {
+            const int item = k + 2 * jm + end;  // k = the strip count here
+            if (!s.grid->item_on_grid(item)) continue;
+            ++caps_on;
+            const Vec3 c = st.position + At * (end == 0 ? m.end_a_body_m : m.end_b_body_m);
+            const double amp = w.a * w.omega * w.C(c.z() + v * iv + ap * iv * iv);
+            const double bu = amp * (herm + motion_term + kRoundOff);
+            const double du = (s.grid->item_fluid_velocity()[item] - s.exact->item_fluid_velocity()[item]).norm();
+            const double da =
+                (s.grid->item_fluid_acceleration()[item] - s.exact->item_fluid_acceleration()[item]).norm();
+            worst_u = std::max(worst_u, du / bu);
+            worst_a = std::max(worst_a, da / (w.omega * bu));
+          }
+        }
+        caps_min = std::min(caps_min, caps_on);
       }
     }
     std::printf("prescribed motion, Δ %.2f s: max error / bound u %.3f a %.3f (point speed %.3f m/s <= %.3f; "
-                "Hermite part %.2e, motion part %.2e of the amplitude; >= %d strips on the grid)\n",
-                iv, worst_u, worst_a, v_seen, v, herm, motion_term, on_min);
+                "Hermite part %.2e, motion part %.2e of the amplitude; >= %d strips and %d caps on the grid)\n",
+                iv, worst_u, worst_a, v_seen, v, herm, motion_term, on_min, caps_min);
     EXPECT_LE(v_seen, v);  // the bound's speed is an upper bound
     EXPECT_LE(worst_u, 1.0);
     EXPECT_LE(worst_a, 1.0);
     EXPECT_GT(worst_u, 0.0);
     EXPECT_GE(on_min, 28);
+    EXPECT_EQ(caps_min, 5);  // every closed cap stays under water
   }
 }
 

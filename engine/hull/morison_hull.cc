@@ -16,10 +16,6 @@ namespace {
 
 const StillWater kStillWater;
 
-// A height above any sea surface: a cap's grid sample is taken there, where FluidField::SampleWaves
-// gives the elevation and its rate and no kinematics (the point is dry), since only η is needed.
-constexpr double kAboveTheSea_m = 1e6;
-
 std::string Num(double v) {
   std::ostringstream os;
   os.precision(10);
@@ -203,13 +199,14 @@ MorisonHull::GridStep MorisonHull::BeginGridStep(double t_s) {
 
 // Item k's grid point now (strip centre, end-disc centre; nodes_ of this evaluation) and its
 // velocity v + ω_g × (x − x_G); the samples at x + (T − t) v: the T_{k+1} one, and the T_k one too
-// after a jump. Strips sample at the point itself (u, a, η), closed caps above the sea (η only;
-// none when the cut is at the mean level).
+// after a jump. Strips and closed caps sample at the point itself (u, a, η); open caps not at all.
+// (Until session 25 a closed cap sampled η only, above the sea, and took its u, a per call. η does
+// not depend on the sample's depth, so the cut's η has the same bits, except below the wave zone,
+// where the sample has none and the cut takes the per-call elevation.)
 void MorisonHull::SampleItem(int k, const FluidField& field, const RigidBodyState& s, double t_s,
-                             const GridStep& g, bool mean_surface) {
+                             const GridStep& g, bool /*mean_surface*/) {
   const int n_strips = static_cast<int>(strips_.size());
   Vec3 x;
-  bool cap = false;
   if (k < n_strips) {
     const Member& mb = members_[strip_member_[k]];
     const int i = k - mb.first_strip;
@@ -217,16 +214,14 @@ void MorisonHull::SampleItem(int k, const FluidField& field, const RigidBodyStat
   } else {
     const int c = k - n_strips, j = c / 2, end = c % 2;
     const HullMemberSpec& spec = specs_[j];
-    if (mean_surface || !(end == 0 ? spec.cap_a : spec.cap_b)) return;  // no η needed
+    if (!(end == 0 ? spec.cap_a : spec.cap_b)) return;  // an open end carries no load
     x = nodes_[members_[j].first_node + (end == 0 ? 0 : spec.strips)];
-    cap = true;
   }
   const Vec3 v = s.velocity + omega_g_.cross(x - s.position);
   auto sample = [&](double T, double r, double dr, WaveSample* out, unsigned char* wet) {
-    Vec3 X = x + (T - t_s) * v;
-    if (cap) X.z() = kAboveTheSea_m;
+    const Vec3 X = x + (T - t_s) * v;
     field.SampleWaves(std::span<const Vec3>(&X, 1), T, r, dr, std::span<WaveSample>(out, 1));
-    *wet = !cap && out->eta_known && X.z() <= out->eta_m ? 1 : 0;  // as SampleAt's own dry test
+    *wet = out->eta_known && X.z() <= out->eta_m ? 1 : 0;  // as SampleAt's own dry test
   };
   if (g.resample == 2) sample(g.t_k, g.r0, g.dr0, &grid_s0_[k], &grid_wet0_[k]);
   sample(g.t_k1, g.r1, g.dr1, &grid_s1_[k], &grid_wet1_[k]);
@@ -376,6 +371,11 @@ void MorisonHull::CutItem(int k, const FluidField& field, double t_s, FieldScale
     const DiscSegment seg = CutTiltedDisc(mb.radius, sigma_[j], p.z() - eta);
     w.volume = seg.area_m2 / mb.area;  // wet fraction φ
     w.point += seg.centroid_m() * down_[j];
+    // Wholly under the plane (CutTiltedDisc's all-wet branch, h <= −R σ): the wet centroid is the
+    // disc centre itself, the cap's grid point.
+    if (g.on) fully_wet_[k] = p.z() - eta <= -(mb.radius * sigma_[j]) ? 1 : 0;
+  } else if (g.on) {
+    fully_wet_[k] = 0;
   }
 }
 
@@ -403,11 +403,11 @@ void MorisonHull::EvaluateChunk(int c, const FluidField& field, const RigidBodyS
       }
       continue;
     }
-    // On the grid: fully wet strips whose two samples were in the water take the interpolated
-    // waves at their centre (= w.point); every other wet item the per-call path.
+    // On the grid: fully wet strips and closed caps whose two samples were in the water take the
+    // interpolated waves at their centre (= w.point); every other wet item the per-call path.
     on_grid_[k] = 0;
     if (!(w.volume > 0.0)) continue;
-    if (k < n_strips && fully_wet_[k] && grid_wet0_[k] && grid_wet1_[k]) {
+    if (fully_wet_[k] && grid_wet0_[k] && grid_wet1_[k]) {
       on_grid_[k] = 1;
       grid_index_[base + n_grid] = static_cast<std::size_t>(k);
       grid_points_[base + n_grid] = w.point;

@@ -62,9 +62,10 @@
 //   (a) the water-plane elevation η above each strip centre and cap centre: the interpolated η
 //       (the mean level when potential flow supplies the wave loads, as without the grid);
 //   (b) for a strip FULLY under that plane (max(h0, h1) < −R σ: its wet centroid is c_i exactly),
-//       the wave u, a at c_i: interpolated, then the current and the wet test at c_i now
+//       and for a closed cap fully under it (h <= −R σ at the disc centre: its wet centroid is the
+//       centre), the wave u, a at c_i: interpolated, then the current and the wet test at c_i now
 //       (FluidField::CompleteKinematics, with the caller's FieldScale);
-//   (c) partly wet strips, caps, and items whose samples are not both in the water (a dry sample
+//   (c) partly wet strips and caps, and items whose samples are not both in the water (a dry sample
 //       has no u, a) or below the wave zone (no η): the per-call path at their wet centroid (and
 //       FluidField::Elevation for the cut when the sample has no η).
 // Where in space: the samples for T_{k+1} are taken at the first grid evaluation with t in
@@ -72,8 +73,8 @@
 // v_i = v + ω_g × (x_i − x_G)), at the position predicted for T_{k+1}: X_i = x_i + (T_{k+1} − t) v_i
 // (= x_i + Δ v_i when t = T_k); the T_k sample is the previous interval's end sample (after a jump
 // in time, e.g. the first step or a step cut going back, it is taken afresh at x_i + (T_k − t) v_i).
-// Caps sample η only (their u, a are per call): at (X_x, X_y) above any sea, where SampleWaves gives
-// η and η̇ and no kinematics.
+// Closed caps sample like strips, at the disc centre (until session 25 they sampled η only, above
+// the sea, and took u, a per call: 8 of the case-study hull's ≈ 19 per-call points a stage).
 // Error (per component of amplitude A, frequency ω, wavenumber k; as in kinematics_time_grid.h):
 //   |δu| <= Σ A_u (ω_e Δ)⁴/384 + |∇u| (|v|_max Δ/4 + a_max Δ²/2),  ω_e = ω + √2 k |v|_max,
 // A_u = a ω cosh k(z+h)/sinh kh at the strip's depth (|∇u| <= √2 k A_u), one more ω for a; for η,
@@ -344,7 +345,7 @@ class MorisonHull final : public HullLoadModel {
   std::int64_t grid_passes_ = 0;
   std::vector<WaveSample> grid_s0_, grid_s1_;
   std::vector<unsigned char> grid_wet0_, grid_wet1_;
-  std::vector<unsigned char> fully_wet_;  // strips: wholly under the plane (wet centroid = centre)
+  std::vector<unsigned char> fully_wet_;  // strips, closed caps: wholly under the plane (wet centroid = centre)
   std::vector<unsigned char> on_grid_;    // u, a from the grid at the last evaluation
   // Per chunk, its grid items compacted like the wet ones, and how many there were.
   std::vector<std::size_t> grid_index_;
