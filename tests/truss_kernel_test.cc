@@ -13,6 +13,7 @@
 #include <cstdint>
 #include <random>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "engine/environment/airy_kernels.h"
@@ -415,6 +416,56 @@ void CheckLineAssembly(bool top_coupled) {
                          << ": doubles of the residual-only assembly differing";
   }
   EXPECT_GT(slack, 0) << "the scattered nodes should leave some cable element slack";
+}
+
+// The block's gather and scatter (PackTrussBlockNodes, ScatterTrussBlockNodes, vectorised by the
+// compiler per instruction set) against their definitions in truss_element.h, written out here, on
+// every instruction set: random doubles with signed zeros among them (0.0 + x and x + y keep or lose a
+// -0.0 by IEEE rules the vector code must reproduce), both `first` cases, at offsets e0 = 0 and 5.
+TEST(TrussKernel, BlockGatherAndScatterAreTheirDefinitionsOnEveryInstructionSet) {
+  IsaGuard guard;
+  std::mt19937_64 rng(20261214);
+  std::uniform_real_distribution<double> u(-3.0, 3.0);
+  auto value = [&] {
+    const std::uint64_t r = rng() % 8;
+    return r == 0 ? 0.0 : (r == 1 ? -0.0 : u(rng));
+  };
+  constexpr int kNodes = 5 + kTrussLanes + 1;
+  for (VectorIsa isa : Isas()) {
+    ASSERT_TRUE(SetVectorIsa(isa));
+    int differing = 0, checked = 0;
+    for (int trial = 0; trial < 200; ++trial) {
+      std::vector<double> X(3 * kNodes), V(3 * kNodes), A(3 * kNodes), G(3 * kNodes), In(3 * kNodes);
+      for (auto* a : {&X, &V, &A, &G, &In})
+        for (double& x : *a) x = value();
+      const int e0 = trial % 2 == 0 ? 0 : 5;
+      const bool first = trial % 4 < 2;
+      TrussBlock b;
+      PackTrussBlockNodes(X.data(), V.data(), A.data(), e0, &b);
+      for (int l = 0; l < kTrussLanes; ++l)
+        for (int c = 0; c < 3; ++c) {
+          const int n1 = 3 * (e0 + l) + c, n2 = 3 * (e0 + l + 1) + c;
+          differing += !SameBits(b.x1[c][l], X[n1]) + !SameBits(b.x2[c][l], X[n2]);
+          differing += !SameBits(b.v1[c][l], V[n1]) + !SameBits(b.v2[c][l], V[n2]);
+          differing += !SameBits(b.a1[c][l], A[n1]) + !SameBits(b.a2[c][l], A[n2]);
+          checked += 6;
+        }
+      for (int l = 0; l < kTrussLanes; ++l)
+        for (int c = 0; c < 3; ++c) b.g1[c][l] = value(), b.g2[c][l] = value(), b.i1[c][l] = value(), b.i2[c][l] = value();
+      std::vector<double> G_ref = G, In_ref = In;
+      for (auto [out, n1, n2] : {std::tuple{&G_ref, &b.g1, &b.g2}, std::tuple{&In_ref, &b.i1, &b.i2}}) {
+        double* P = out->data() + 3 * e0;
+        for (int c = 0; c < 3; ++c) P[c] = first ? 0.0 + (*n1)[c][0] : P[c] + (*n1)[c][0];
+        for (int l = 1; l < kTrussLanes; ++l)
+          for (int c = 0; c < 3; ++c) P[3 * l + c] = (0.0 + (*n2)[c][l - 1]) + (*n1)[c][l];
+        for (int c = 0; c < 3; ++c) P[3 * kTrussLanes + c] = 0.0 + (*n2)[c][kTrussLanes - 1];
+      }
+      ScatterTrussBlockNodes(&b, e0, first, G.data(), In.data());
+      for (int i = 0; i < 3 * kNodes; ++i) differing += !SameBits(G[i], G_ref[i]) + !SameBits(In[i], In_ref[i]);
+      checked += 6 * kNodes;
+    }
+    EXPECT_EQ(differing, 0) << VectorIsaName(isa) << ": " << differing << " of " << checked << " doubles";
+  }
 }
 
 TEST(TrussKernel, LineAssemblyGivesTheElementByElementBits) { CheckLineAssembly(false); }
