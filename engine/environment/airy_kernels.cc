@@ -277,18 +277,19 @@ void DepthRateBaseline(const AirySoa& s, std::size_t m, const double* c, const d
 
 VectorIsa BestIsa() {
 #ifdef FPS_HAVE_X86_VARIANTS
+  __builtin_cpu_init();  // this runs in a static initialiser
   if (__builtin_cpu_supports("avx512f")) return VectorIsa::kAvx512;
   if (__builtin_cpu_supports("avx2")) return VectorIsa::kAvx2;
 #endif
   return VectorIsa::kBaseline;
 }
 
-std::atomic<int>& ActiveSlot() {
-  static std::atomic<int> slot{static_cast<int>(BestIsa())};
-  return slot;
-}
 
 }  // namespace
+
+namespace airy_detail {
+std::atomic<int> g_active_isa{static_cast<int>(BestIsa())};
+}  // namespace airy_detail
 
 bool VectorIsaSupported(VectorIsa isa) {
   switch (isa) {
@@ -307,11 +308,10 @@ bool VectorIsaSupported(VectorIsa isa) {
   return false;
 }
 
-VectorIsa ActiveVectorIsa() { return static_cast<VectorIsa>(ActiveSlot().load(std::memory_order_relaxed)); }
 
 bool SetVectorIsa(VectorIsa isa) {
   if (!VectorIsaSupported(isa)) return false;
-  ActiveSlot().store(static_cast<int>(isa), std::memory_order_relaxed);
+  airy_detail::g_active_isa.store(static_cast<int>(isa), std::memory_order_relaxed);
   return true;
 }
 

@@ -7,6 +7,7 @@
 // component (the project compiles with -ffp-contract=off, so no variant fuses a multiply-add) and
 // every sum is kept in kLanes partial sums added in a fixed order, so the three give the same bits
 // (tests/airy_kernels_test.cc checks it on every variant the machine can run).
+#include <atomic>
 #include <cstddef>
 #include <vector>
 
@@ -30,8 +31,18 @@ struct AirySoa {
 
 enum class VectorIsa { kBaseline, kAvx2, kAvx512 };
 
+namespace airy_detail {
+// The active instruction set (a VectorIsa), set once at start-up to the best supported one and by
+// SetVectorIsa; zero (kBaseline) only while static initialisation has not reached airy_kernels.cc,
+// which changes no result (every variant gives the same bits), only the speed.
+extern std::atomic<int> g_active_isa;
+}  // namespace airy_detail
 // The instruction set the kernels use (the best supported, unless SetVectorIsa chose another).
-VectorIsa ActiveVectorIsa();
+// Inline: every kernel dispatch reads it (≈ 1 800 times a step of the case study: 0.5 % of its time
+// as an out-of-line call with a function-local static's guard, session 25's profile).
+inline VectorIsa ActiveVectorIsa() {
+  return static_cast<VectorIsa>(airy_detail::g_active_isa.load(std::memory_order_relaxed));
+}
 bool VectorIsaSupported(VectorIsa isa);
 // For tests and benchmarks: use this variant from now on (process-wide). False if unsupported.
 bool SetVectorIsa(VectorIsa isa);
