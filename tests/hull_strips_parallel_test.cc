@@ -10,8 +10,11 @@
 #include <bit>
 #include <cmath>
 #include <cstdint>
+#include <array>
 #include <memory>
+#include <mutex>
 #include <random>
+#include <thread>
 #include <vector>
 
 #include "engine/core/ramp.h"
@@ -110,8 +113,41 @@ TEST(MorisonHullStrips, SameBitsForEveryRunnerThreadCountAndChunkCount) {
   EXPECT_GT(want.loads.front().added_mass.norm(), 1e6);
 }
 
+// Forwards to another runner and notes which threads ran its bodies (a fixed array: no allocation).
+class ThreadsSeenRunner final : public ParallelRunner {
+ public:
+  explicit ThreadsSeenRunner(ParallelRunner* inner) : inner_(inner) {}
+  void ForEach(int n, IndexFunctionRef body) override {
+    inner_->ForEach(n, [&](int i) {
+      Note();
+      body(i);
+    });
+  }
+  int threads() const override { return inner_->threads(); }
+  int seen() const {
+    std::lock_guard<std::mutex> lock(mu_);
+    return count_;
+  }
+
+ private:
+  void Note() {
+    const std::thread::id me = std::this_thread::get_id();
+    std::lock_guard<std::mutex> lock(mu_);
+    for (int k = 0; k < count_; ++k)
+      if (ids_[k] == me) return;
+    if (count_ < static_cast<int>(ids_.size())) ids_[count_++] = me;
+  }
+  ParallelRunner* inner_;
+  mutable std::mutex mu_;
+  std::array<std::thread::id, 16> ids_{};
+  int count_ = 0;
+};
+
 // An evaluation with the runner and its chunks allocates nothing once warm (the chunks' work arrays
-// are sized by SetRunner; each worker's kinematics buffer on its first use).
+// are sized by SetRunner; each worker's kinematics buffer, and its arena slot, on its first use).
+// Warm means every thread of the runner has run a chunk: 50 evaluations, then more until each has
+// (under a loaded machine a worker may sleep through the first 50; the count then caught its first
+// use, once in a session-25 suite run).
 TEST(MorisonHullStrips, NoAllocationPerEvaluation) {
   SerialRunner setup;
   FloatingSystem sys(CaseStudy8(), &setup);
@@ -119,14 +155,18 @@ TEST(MorisonHullStrips, NoAllocationPerEvaluation) {
   const std::vector<HullMemberSpec> members(built.members().begin(), built.members().end());
   SerialRunner serial;
   tasks::GraphRunner graph(16, 2);
-  for (ParallelRunner* runner : {static_cast<ParallelRunner*>(&serial), static_cast<ParallelRunner*>(&graph)}) {
+  for (ParallelRunner* inner : {static_cast<ParallelRunner*>(&serial), static_cast<ParallelRunner*>(&graph)}) {
+    ThreadsSeenRunner seen(inner);
+    ParallelRunner* runner = &seen;
     MorisonHull hull(members, built.rho_kg_m3(), built.g_m_s2(), &sys.fluid(), MorisonParts::kAll);
     hull.SetRunner(runner, 16);
     std::mt19937 rng(3);
     LoadContext ctx;
     ctx.t_s = 750.0;
     HullLoads loads;
-    for (int k = 0; k < 50; ++k) hull.Add(RandomPose(rng), ctx, loads);  // warm: every worker's buffers
+    for (int k = 0; k < 50 || (seen.seen() < runner->threads() && k < 200000); ++k)
+      hull.Add(RandomPose(rng), ctx, loads);  // warm: every worker's buffers
+    ASSERT_EQ(seen.seen(), runner->threads()) << "a worker never ran a chunk in the warm-up";
     g_allocations = 0;
     g_counting = true;
     for (int k = 0; k < 20; ++k) hull.Add(RandomPose(rng), ctx, loads);
