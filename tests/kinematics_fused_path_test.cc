@@ -84,10 +84,13 @@ class Forwarding final : public FluidField {
 // full scale (z_b; none below it for exact kinematics), each oscillating vertically (amplitude 6 m,
 // so they cross crests, z_b, the current's blend band above it and the current's rows) and
 // horizontally; velocities are the motion's derivative (they only place the grid samples).
-// Three columns of 151: 453 points, so the four-point AVX2 loop leaves a scalar tail. Then points
-// at rest exactly at the current's row depths and below the last row.
+// Three columns of 151: 453 points. Then points at rest exactly at the current's row depths and
+// below the last row, 16 of them: 469 points, so that whole four-point blocks of the AVX2 loop lie
+// below the last row (a mutation that gives them the first row's current fails) and a scalar
+// tail is left.
 constexpr int kPointsPerColumn = 151;
-const std::vector<double> kRestingZ{-15.0, -60.0, -150.0, -400.0, -401.0, -900.0, -950.0};
+const std::vector<double> kRestingZ{-15.0,  -60.0,  -150.0, -400.0, -401.0, -900.0, -905.0, -910.0,
+                                    -915.0, -920.0, -925.0, -930.0, -935.0, -940.0, -945.0, -950.0};
 constexpr int kColumns = 3;
 struct Cloud {
   std::vector<Vec3> x0;
