@@ -284,7 +284,6 @@ VectorIsa BestIsa() {
   return VectorIsa::kBaseline;
 }
 
-
 }  // namespace
 
 namespace airy_detail {
@@ -307,7 +306,6 @@ bool VectorIsaSupported(VectorIsa isa) {
   }
   return false;
 }
-
 
 bool SetVectorIsa(VectorIsa isa) {
   if (!VectorIsaSupported(isa)) return false;

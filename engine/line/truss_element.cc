@@ -4,10 +4,6 @@
 #include <cmath>
 #include <cstdint>
 
-#if defined(__x86_64__) && defined(__GNUC__)
-#include <immintrin.h>
-#endif
-
 #include "engine/environment/airy_kernels.h"
 
 namespace fps::engine {
