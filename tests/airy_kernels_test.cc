@@ -3,7 +3,9 @@
 // std::exp, and the current's reference blend in Ocean.
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -118,6 +120,58 @@ TEST(FastAiry, EveryVectorVariantGivesTheSameBits) {
   }
   SetVectorIsa(original);
   RecordProperty("variants_compared_with_baseline", std::to_string(variants));
+}
+
+// A sea along +x (AirySoa::along_x) takes the depth loops without the direction's products and
+// without the y sums: the same doubles as the general form, which the same arrays with along_x
+// cleared still take, on every instruction set, at every depth from the surface to the seabed,
+// with and without the rate of the evaluation depth; the y outputs are +0.
+TEST(FastAiry, AlongXDepthSumsAreTheGeneralFormsBits) {
+  const AiryWaves w = Waves(CaseStudySea(kTol));
+  const AirySoa& along = w.soa();
+  ASSERT_TRUE(along.along_x);
+  AirySoa general = along;
+  general.along_x = false;
+  const std::size_t m = along.count;
+  std::vector<double> cs(m), sn(m), scratch(6 * m);
+  const VectorIsa original = ActiveVectorIsa();
+  SplitMix64 rng(29);
+  long compared = 0;
+  for (VectorIsa isa : {VectorIsa::kBaseline, VectorIsa::kAvx2, VectorIsa::kAvx512}) {
+    if (!SetVectorIsa(isa)) continue;
+    for (int i = 0; i < 300; ++i) {
+      const double x = 4000.0 * (rng.NextUniform01() - 0.5), t = 1200.0 * rng.NextUniform01();
+      AiryPhasesAndElevation(along, x, 0.0, t, cs.data(), sn.data());
+      const double ze = -kDepth_m * std::pow(rng.NextUniform01(), 3.0);  // most near the surface
+      const double zdot = i % 3 == 0 ? 0.0 : 0.2 * (rng.NextUniform01() - 0.5);
+      double a6[6], g6[6], a12[12], g12[12];
+      AiryDepthSums(along, m, cs.data(), sn.data(), ze, ze + kDepth_m, scratch.data(), a6);
+      AiryDepthSums(general, m, cs.data(), sn.data(), ze, ze + kDepth_m, scratch.data(), g6);
+      AiryDepthRateSums(along, m, cs.data(), sn.data(), ze, ze + kDepth_m, zdot, scratch.data(), a12);
+      AiryDepthRateSums(general, m, cs.data(), sn.data(), ze, ze + kDepth_m, zdot, scratch.data(), g12);
+      for (int q = 0; q < 6; ++q)
+        ASSERT_EQ(std::bit_cast<std::uint64_t>(a6[q]), std::bit_cast<std::uint64_t>(g6[q]))
+            << VectorIsaName(isa) << " point " << i << " sum " << q << ": " << a6[q] << " vs " << g6[q];
+      for (int q = 0; q < 12; ++q)
+        ASSERT_EQ(std::bit_cast<std::uint64_t>(a12[q]), std::bit_cast<std::uint64_t>(g12[q]))
+            << VectorIsaName(isa) << " point " << i << " rate sum " << q << ": " << a12[q] << " vs " << g12[q];
+      EXPECT_FALSE(std::signbit(a12[1]) || std::signbit(a12[4]) || std::signbit(a6[1]));
+      EXPECT_NE(a12[0], 0.0);  // a real sum was compared, not two zeros
+      ++compared;
+    }
+  }
+  SetVectorIsa(original);
+  RecordProperty("points_compared", std::to_string(compared));
+  // Any component off +x, and the general form it is.
+  EnvironmentSpec oblique = CaseStudySea(kTol);
+  SeaStateSpec swell = oblique.spectra.front();
+  swell.direction_deg = 30.0;
+  swell.components = 20;
+  oblique.spectra.push_back(swell);
+  EXPECT_FALSE(Waves(oblique).soa().along_x);
+  EnvironmentSpec head = CaseStudySea(kTol);
+  head.spectra.front().direction_deg = 180.0;
+  EXPECT_FALSE(Waves(head).soa().along_x);
 }
 
 TEST(FastAiry, AgreesWithTheExactKernelWithinTheTolerance) {

@@ -91,10 +91,13 @@ template <bool kRate>
   return eta;
 }
 
-[[gnu::always_inline]] inline void DepthBody(const AirySoa& soa, std::size_t m,
-                                             const double* __restrict cs, const double* __restrict sn,
-                                             double ze, double zeta, double* __restrict scratch,
-                                             double out[6]) {
+// kAlongX (soa.along_x): the horizontal products without the direction's factor 1 and no y sums,
+// whose outputs are +0 (AirySoa::along_x: the same doubles as the general form).
+template <bool kAlongX>
+[[gnu::always_inline]] inline void DepthBodyOf(const AirySoa& soa, std::size_t m,
+                                               const double* __restrict cs, const double* __restrict sn,
+                                               double ze, double zeta, double* __restrict scratch,
+                                               double out[6]) {
   const double* __restrict k = soa.k.data();
   const double* __restrict inv = soa.inv_one_minus_e2kh.data();
   const double* __restrict e2 = soa.e_minus_2kh.data();
@@ -132,11 +135,16 @@ template <bool kRate>
   for (std::size_t j0 = 0; j0 < m; j0 += kL) {
     for (std::size_t l = 0; l < kL; ++l) {
       const std::size_t j = j0 + l;
-      ux[l] += uh[j] * cd[j];
-      uy[l] += uh[j] * sd[j];
+      if constexpr (kAlongX) {
+        ux[l] += uh[j];
+        ax[l] += ah[j];
+      } else {
+        ux[l] += uh[j] * cd[j];
+        uy[l] += uh[j] * sd[j];
+        ax[l] += ah[j] * cd[j];
+        ay[l] += ah[j] * sd[j];
+      }
       w[l] += uw[j];
-      ax[l] += ah[j] * cd[j];
-      ay[l] += ah[j] * sd[j];
       az[l] -= aw[j];
     }
   }
@@ -151,11 +159,21 @@ template <bool kRate>
   }
 }
 
-[[gnu::always_inline]] inline void DepthRateBody(const AirySoa& soa, std::size_t m,
-                                                 const double* __restrict cs,
-                                                 const double* __restrict sn, double ze, double zeta,
-                                                 double zdot, double* __restrict scratch,
-                                                 double out[12]) {
+[[gnu::always_inline]] inline void DepthBody(const AirySoa& soa, std::size_t m, const double* cs, const double* sn,
+                                             double ze, double zeta, double* scratch, double out[6]) {
+  if (soa.along_x) {
+    DepthBodyOf<true>(soa, m, cs, sn, ze, zeta, scratch, out);
+  } else {
+    DepthBodyOf<false>(soa, m, cs, sn, ze, zeta, scratch, out);
+  }
+}
+
+template <bool kAlongX>
+[[gnu::always_inline]] inline void DepthRateBodyOf(const AirySoa& soa, std::size_t m,
+                                                   const double* __restrict cs,
+                                                   const double* __restrict sn, double ze, double zeta,
+                                                   double zdot, double* __restrict scratch,
+                                                   double out[12]) {
   const double* __restrict k = soa.k.data();
   const double* __restrict inv = soa.inv_one_minus_e2kh.data();
   const double* __restrict e2 = soa.e_minus_2kh.data();
@@ -198,24 +216,42 @@ template <bool kRate>
       const double duw = aw + kzd * (a1[j] * C * s);
       const double dah = kzd * (a2[j] * S * s) - a3 * C * c;
       const double daw = -(a3 * S * s) - kzd * (a2[j] * C * c);
-      s0[l] += uh * cd[j];
-      s1[l] += uh * sd[j];
+      if constexpr (kAlongX) {
+        s0[l] += uh;
+        s3[l] += ah;
+        s6[l] += duh;
+        s9[l] += dah;
+      } else {
+        s0[l] += uh * cd[j];
+        s1[l] += uh * sd[j];
+        s3[l] += ah * cd[j];
+        s4[l] += ah * sd[j];
+        s6[l] += duh * cd[j];
+        s7[l] += duh * sd[j];
+        s9[l] += dah * cd[j];
+        s10[l] += dah * sd[j];
+      }
       s2[l] += uw;
-      s3[l] += ah * cd[j];
-      s4[l] += ah * sd[j];
       s5[l] += aw;
-      s6[l] += duh * cd[j];
-      s7[l] += duh * sd[j];
       s8[l] += duw;
-      s9[l] += dah * cd[j];
-      s10[l] += dah * sd[j];
       s11[l] += daw;
     }
   }
   const double* acc[12] = {s0, s1, s2, s3, s4, s5, s6, s7, s8, s9, s10, s11};
   for (int q = 0; q < 12; ++q) {
     out[q] = 0.0;
+    if (kAlongX && q % 3 == 1) continue;  // the y sums: +0
     for (std::size_t l = 0; l < kL; ++l) out[q] += acc[q][l];
+  }
+}
+
+[[gnu::always_inline]] inline void DepthRateBody(const AirySoa& soa, std::size_t m, const double* cs,
+                                                 const double* sn, double ze, double zeta, double zdot,
+                                                 double* scratch, double out[12]) {
+  if (soa.along_x) {
+    DepthRateBodyOf<true>(soa, m, cs, sn, ze, zeta, zdot, scratch, out);
+  } else {
+    DepthRateBodyOf<false>(soa, m, cs, sn, ze, zeta, zdot, scratch, out);
   }
 }
 

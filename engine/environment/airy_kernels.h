@@ -25,6 +25,11 @@ struct AirySoa {
   // is not known. The depth loops then skip the e^{-2k(z'+h)} term's division where it is
   // negligible, same bits (airy_kernels.cc, NegligibleTailFrom).
   std::size_t sorted_count = 0;
+  // Every component (padding included) has cos_dir == 1 and sin_dir == 0 exactly: a sea along +x.
+  // The depth loops then add the horizontal products without the factor 1 and leave the y sums
+  // out: each y product was u·0 = ±0, added to a +0 partial sum, so the y outputs are +0 and the x
+  // ones the same doubles either way (airy_kernels.cc; tests/airy_kernels_test.cc).
+  bool along_x = false;
   std::vector<double> kx, ky, omega, phase, amp, a_omega, a_omega2, a_omega3, k, inv_one_minus_e2kh,
       e_minus_2kh, coth_kh, cos_dir, sin_dir;  // a_omega3 = a_omega2 * omega (that product, rounded)
 };

@@ -125,6 +125,10 @@ void AiryWaves::BuildSoa() {
   const bool sorted = std::is_sorted(components_.begin(), components_.end(),
                                      [](const AiryComponent& a, const AiryComponent& b) { return a.k_rad_m < b.k_rad_m; });
   soa_.sorted_count = sorted ? n : 0;
+  // Every component along +x (direction 0: cos exactly 1, sin exactly 0; the padding's are too):
+  // the depth loops then skip the products by the direction and the y sums, same bits (airy_kernels.h).
+  soa_.along_x = std::all_of(soa_.cos_dir.begin(), soa_.cos_dir.end(), [](double c) { return c == 1.0; }) &&
+                 std::all_of(soa_.sin_dir.begin(), soa_.sin_dir.end(), [](double s) { return s == 0.0; });
 }
 
 void AiryWaves::ComputeCutDepths() {

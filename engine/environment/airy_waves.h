@@ -176,6 +176,8 @@ class AiryWaves {
   // Components rounded up to a whole number of kAiryLanes (the fast kernel's arrays). A Workspace's
   // storage needs kWorkspacePerComponent × this doubles (cos, sin and the depth loop's scratch).
   std::size_t padded_components() const { return soa_.count; }
+  // The components as the fast kernel's arrays (airy_kernels.h), for tests and benchmarks.
+  const AirySoa& soa() const { return soa_; }
   static constexpr std::size_t kWorkspacePerComponent = kAiryWorkspacePerComponent;
 
   std::span<const AiryComponent> components() const { return components_; }

@@ -97,6 +97,11 @@ class FluidField {
   // --- Wave kinematics on a time grid (KinematicsTimeGrid; optional for a field) ---
   // True when the field implements SampleWaves and CompleteKinematics.
   virtual bool SupportsWaveSamples() const { return false; }
+  // True when every WaveSample it gives has u, a, du_dt and da_dt with y components +0.0 (a sea all
+  // of whose components travel along +x: AirySoa::along_x). KinematicsTimeGrid's fused path then
+  // leaves the interpolated y rows at +0.0, which is their Hermite sum of +0.0 samples exactly
+  // (h00, h10, h01 >= 0 give +0.0, h11 <= 0 gives ±0.0, and +0.0 + ±0.0 = +0.0): the same bits.
+  virtual bool WaveSamplesAlongX() const { return false; }
   // The wave part at points p at time t under wave scale r = wave_scale, r' = wave_scale_rate
   // (the current is steady and is added per step by CompleteKinematics). out.size() == p.size().
   virtual void SampleWaves(std::span<const Vec3> p, double t_s, double wave_scale,

@@ -30,9 +30,10 @@ std::size_t RowStride(std::size_t n) { return n + kRowPad; }
 [[gnu::always_inline]] inline void HermiteRowsBody(const double* s0, const double* s1, std::size_t stride,
                                                    std::size_t begin, std::size_t end,
                                                    const KinematicsTimeGrid::HermiteWeights& w,
-                                                   double* out) {
+                                                   bool skip_y, double* out) {
   const double h00 = w.h00, h10 = w.h10, h01 = w.h01, h11 = w.h11;
   for (std::size_t r = 0; r < 7; ++r) {
+    if (skip_y && (r == 1 || r == 4)) continue;  // +0.0 rows (FluidField::WaveSamplesAlongX)
     const std::size_t f = r < 6 ? r : 12, d = r < 6 ? r + 6 : 13;
     const double* __restrict p0 = s0 + f * stride;
     const double* __restrict p1 = s0 + d * stride;
@@ -44,21 +45,23 @@ std::size_t RowStride(std::size_t n) { return n + kRowPad; }
 }
 
 void HermiteRowsBaseline(const double* s0, const double* s1, std::size_t n, std::size_t begin,
-                         std::size_t end, const KinematicsTimeGrid::HermiteWeights& w, double* out) {
-  HermiteRowsBody(s0, s1, n, begin, end, w, out);
+                         std::size_t end, const KinematicsTimeGrid::HermiteWeights& w, bool skip_y,
+                         double* out) {
+  HermiteRowsBody(s0, s1, n, begin, end, w, skip_y, out);
 }
 #if defined(__x86_64__) && defined(__GNUC__)
 #define FPS_HAVE_X86_VARIANTS 1
 [[gnu::target("avx2")]] void HermiteRowsAvx2(const double* s0, const double* s1, std::size_t n,
                                              std::size_t begin, std::size_t end,
-                                             const KinematicsTimeGrid::HermiteWeights& w, double* out) {
-  HermiteRowsBody(s0, s1, n, begin, end, w, out);
+                                             const KinematicsTimeGrid::HermiteWeights& w, bool skip_y,
+                                             double* out) {
+  HermiteRowsBody(s0, s1, n, begin, end, w, skip_y, out);
 }
 [[gnu::target("avx512f")]] void HermiteRowsAvx512(const double* s0, const double* s1, std::size_t n,
                                                   std::size_t begin, std::size_t end,
                                                   const KinematicsTimeGrid::HermiteWeights& w,
-                                                  double* out) {
-  HermiteRowsBody(s0, s1, n, begin, end, w, out);
+                                                  bool skip_y, double* out) {
+  HermiteRowsBody(s0, s1, n, begin, end, w, skip_y, out);
 }
 #endif
 
@@ -78,7 +81,7 @@ typedef double Vec8d __attribute__((vector_size(8 * sizeof(double))));
 template <typename V>
 [[gnu::always_inline]] inline void HermiteRunsBody(const double* s0, const double* s1, std::size_t stride,
                                                    const KinematicsTimeGrid::Run* runs, std::size_t count,
-                                                   double t_s, double* out) {
+                                                   double t_s, bool skip_y, double* out) {
   constexpr std::size_t W = sizeof(V) / sizeof(double);
   static_assert(W >= 1 && W - 1 <= kRowPad);
   for (std::size_t j = 0; j < count; ++j) {
@@ -90,6 +93,7 @@ template <typename V>
     const V one = V{} + 1.0;
     const V h00 = one * w.h00, h10 = one * w.h10, h01 = one * w.h01, h11 = one * w.h11;
     for (std::size_t r = 0; r < 7; ++r) {
+      if (skip_y && (r == 1 || r == 4)) continue;  // +0.0 rows (FluidField::WaveSamplesAlongX)
       const std::size_t f = r < 6 ? r : 12, d = r < 6 ? r + 6 : 13;
       const double* p0 = s0 + f * stride;
       const double* p1 = s0 + d * stride;
@@ -110,53 +114,53 @@ template <typename V>
 }
 
 void HermiteRunsBaseline(const double* s0, const double* s1, std::size_t stride, const KinematicsTimeGrid::Run* runs,
-                         std::size_t count, double t_s, double* out) {
-  HermiteRunsBody<Vec2d>(s0, s1, stride, runs, count, t_s, out);  // SSE2
+                         std::size_t count, double t_s, bool skip_y, double* out) {
+  HermiteRunsBody<Vec2d>(s0, s1, stride, runs, count, t_s, skip_y, out);  // SSE2
 }
 #ifdef FPS_HAVE_X86_VARIANTS
 [[gnu::target("avx2")]] void HermiteRunsAvx2(const double* s0, const double* s1, std::size_t stride,
-                                             const KinematicsTimeGrid::Run* runs, std::size_t count, double t_s,
+                                             const KinematicsTimeGrid::Run* runs, std::size_t count, double t_s, bool skip_y,
                                              double* out) {
-  HermiteRunsBody<Vec4d>(s0, s1, stride, runs, count, t_s, out);
+  HermiteRunsBody<Vec4d>(s0, s1, stride, runs, count, t_s, skip_y, out);
 }
 [[gnu::target("avx512f")]] void HermiteRunsAvx512(const double* s0, const double* s1, std::size_t stride,
                                                   const KinematicsTimeGrid::Run* runs, std::size_t count,
-                                                  double t_s, double* out) {
-  HermiteRunsBody<Vec8d>(s0, s1, stride, runs, count, t_s, out);
+                                                  double t_s, bool skip_y, double* out) {
+  HermiteRunsBody<Vec8d>(s0, s1, stride, runs, count, t_s, skip_y, out);
 }
 #endif
 
 }  // namespace
 
 void KinematicsTimeGrid::HermiteRuns(const double* s0, const double* s1, std::size_t stride, const Run* runs,
-                                     std::size_t count, double t_s, double* out) {
+                                     std::size_t count, double t_s, bool skip_y, double* out) {
 #ifdef FPS_HAVE_X86_VARIANTS
   switch (ActiveVectorIsa()) {
     case VectorIsa::kAvx512:
-      return HermiteRunsAvx512(s0, s1, stride, runs, count, t_s, out);
+      return HermiteRunsAvx512(s0, s1, stride, runs, count, t_s, skip_y, out);
     case VectorIsa::kAvx2:
-      return HermiteRunsAvx2(s0, s1, stride, runs, count, t_s, out);
+      return HermiteRunsAvx2(s0, s1, stride, runs, count, t_s, skip_y, out);
     case VectorIsa::kBaseline:
       break;
   }
 #endif
-  HermiteRunsBaseline(s0, s1, stride, runs, count, t_s, out);
+  HermiteRunsBaseline(s0, s1, stride, runs, count, t_s, skip_y, out);
 }
 
 void KinematicsTimeGrid::HermiteRows(const double* s0, const double* s1, std::size_t n,
                                      std::size_t begin, std::size_t end, const HermiteWeights& w,
-                                     double* out) {
+                                     bool skip_y, double* out) {
 #ifdef FPS_HAVE_X86_VARIANTS
   switch (ActiveVectorIsa()) {
     case VectorIsa::kAvx512:
-      return HermiteRowsAvx512(s0, s1, n, begin, end, w, out);
+      return HermiteRowsAvx512(s0, s1, n, begin, end, w, skip_y, out);
     case VectorIsa::kAvx2:
-      return HermiteRowsAvx2(s0, s1, n, begin, end, w, out);
+      return HermiteRowsAvx2(s0, s1, n, begin, end, w, skip_y, out);
     case VectorIsa::kBaseline:
       break;
   }
 #endif
-  HermiteRowsBaseline(s0, s1, n, begin, end, w, out);
+  HermiteRowsBaseline(s0, s1, n, begin, end, w, skip_y, out);
 }
 
 KinematicsTimeGrid::KinematicsTimeGrid(double interval_s, std::size_t points)
@@ -420,12 +424,20 @@ void KinematicsTimeGrid::EvaluateFused(const FluidField& field, std::span<const 
   const double t_k = EnterInterval(field, x, v, t_s, ramp_s);
   const double dg = interval_s_;
   double* st = fused_state_.data();
+  // A sea along +x: the y rows of u and a stay the +0.0 they were constructed with, their
+  // interpolation's bits (FluidField::WaveSamplesAlongX; nothing else writes them).
+  const bool skip_y = field.WaveSamplesAlongX();
+  if (skip_y && !y_rows_zero_) {  // written by a call with another field: +0.0 again
+    std::fill_n(st + stride, stride, 0.0);
+    std::fill_n(st + 4 * stride, stride, 0.0);
+  }
+  y_rows_zero_ = skip_y;
   if (max_multiple_ > 1) {  // s = (t - T_a)/(m Δ) and the weights once per run
-    HermiteRuns(a0_.values.data(), a1_.values.data(), stride, runs_.data(), run_count_, t_s, st);
+    HermiteRuns(a0_.values.data(), a1_.values.data(), stride, runs_.data(), run_count_, t_s, skip_y, st);
   } else {
     const double s = std::clamp((t_s - t_k) / dg, 0.0, 1.0);
     const HermiteWeights hw = Weights(s, dg);
-    HermiteRows(a0_.values.data(), a1_.values.data(), stride, active_begin_, active_end_, hw, st);
+    HermiteRows(a0_.values.data(), a1_.values.data(), stride, active_begin_, active_end_, hw, skip_y, st);
   }
   const WaveStateArrays w{{st, st + stride, st + 2 * stride}, {st + 3 * stride, st + 4 * stride, st + 5 * stride},
                           st + 6 * stride,

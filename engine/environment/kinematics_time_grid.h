@@ -168,8 +168,9 @@ class KinematicsTimeGrid {
               std::vector<WaveSample>* out);
   // EvaluateFused's interpolation: the 7 rows (u, a, η) of out, stride apart, at points [begin, end)
   // from the SampleArrays values s0 (at T_k) and s1 (at T_{k+1}); the ISA variant ActiveVectorIsa says.
+  // skip_y: rows 1 and 4 (u y, a y) are not written (FluidField::WaveSamplesAlongX).
   static void HermiteRows(const double* s0, const double* s1, std::size_t stride, std::size_t begin,
-                          std::size_t end, const HermiteWeights& w, double* out);
+                          std::size_t end, const HermiteWeights& w, bool skip_y, double* out);
   static void ToArrays(const std::vector<WaveSample>& in, SampleArrays* out);
   // Takes the samples the interval holding t needs (none when it has them) and returns its T_k.
   double EnterInterval(const FluidField& field, std::span<const Vec3> x, std::span<const Vec3> v,
@@ -181,7 +182,7 @@ class KinematicsTimeGrid {
                      std::int64_t k, double ramp_s);
   void UpdateRuns();
   static void HermiteRuns(const double* s0, const double* s1, std::size_t stride, const Run* runs,
-                          std::size_t count, double t_s, double* out);
+                          std::size_t count, double t_s, bool skip_y, double* out);
   static void StorePoint(const WaveSample& w, std::size_t i, std::size_t stride, SampleArrays* out);
   void UpdateActive(std::size_t n);
 
@@ -212,6 +213,7 @@ class KinematicsTimeGrid {
   std::vector<std::uint8_t> eta_known_;  // a0_.eta_known[i] && a1_.eta_known[i]
   std::size_t active_begin_ = 0, active_end_ = 0;  // the first active point, one past the last
   std::vector<double> fused_state_;      // EvaluateFused's u (3 rows), a (3 rows), eta_m, stride S apart
+  bool y_rows_zero_ = true;              // fused_state_'s u y and a y rows are all +0.0
   std::vector<std::uint32_t> segment_;   // CompleteKinematicsArrays' per-point scratch
 };
 

@@ -40,6 +40,7 @@ class Ocean final : public FluidField {
   // once warm) and their completion: the wet test z <= η and the current, read at the same depth
   // below the surface as Kinematics (same reference, same blend towards the wave zone's bottom).
   bool SupportsWaveSamples() const override { return true; }
+  bool WaveSamplesAlongX() const override { return waves_.soa().along_x; }
   void SampleWaves(std::span<const Vec3> p, double t_s, double wave_scale, double wave_scale_rate,
                    std::span<WaveSample> out) const override;
   void CompleteKinematics(std::span<const Vec3> p, std::span<const WaveState> waves, FieldScale scale,
