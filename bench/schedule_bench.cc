@@ -94,6 +94,12 @@ RunnerUnderTest MakeRunner(int id, int lines, int threads) {
       r.inner = std::move(p);
       break;
     }
+    case 6: {  // the graph of a node per index (GraphRunner's ForEach before its lanes)
+      auto g = std::make_unique<tasks::GraphRunner>(lines, threads);
+      g->SetForEachLanes(false);
+      r.inner = std::move(g);
+      break;
+    }
     default:
       r.inner = std::make_unique<tasks::GraphRunner>(lines, threads);
       r.recorder = std::make_unique<tasks::TaskRecorder>(r.inner.get(), lines, 1024);
@@ -103,8 +109,9 @@ RunnerUnderTest MakeRunner(int id, int lines, int threads) {
 }
 
 const char* RunnerLabel(int id) {
-  static const char* names[] = {"graph", "per_index", "static_blocks", "round_robin", "lpt", "graph+recorder"};
-  return names[std::clamp(id, 0, 5)];
+  static const char* names[] = {"graph", "per_index", "static_blocks", "round_robin", "lpt", "graph+recorder",
+                                "graph_node_per_index"};
+  return names[std::clamp(id, 0, 6)];
 }
 
 void BM_RunnerVsSerial(benchmark::State& state) {
@@ -168,7 +175,7 @@ void BM_RunnerVsSerial(benchmark::State& state) {
 void RunnerArgs(benchmark::internal::Benchmark* b) {
   for (int kind : {static_cast<int>(engine::CouplingKind::kWkc), static_cast<int>(engine::CouplingKind::kStcCondensed)})
     for (int n : {8, 16, 30, 63})
-      for (int id = 0; id <= 5; ++id) b->Args({n, kind, id});
+      for (int id = 0; id <= 6; ++id) b->Args({n, kind, id});
   b->ArgNames({"lines", "coupling", "runner"})->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(0.3);
 }
 BENCHMARK(BM_RunnerVsSerial)->Apply(RunnerArgs);

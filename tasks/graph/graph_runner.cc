@@ -36,6 +36,24 @@ GraphRunner::GraphRunner(int max_n, int threads)
           }));
       flow::make_edge(*start_, *nodes_.back());
     }
+    // ForEach's lanes (the default): one node per thread, each claiming the next index until none is
+    // left, every index's body served as the per-index node above serves it.
+    foreach_start_ = std::make_unique<flow::broadcast_node<flow::continue_msg>>(*graph_);
+    for (int t = 0; t < std::min(threads_, max_n_); ++t) {
+      foreach_lanes_.push_back(std::make_unique<flow::continue_node<flow::continue_msg>>(
+          *graph_, [this](const flow::continue_msg&) {
+            for (;;) {
+              nested_.Help();  // a published nested phase first, before each index
+              const int i = started_.fetch_add(1, std::memory_order_relaxed);
+              if (i >= n_) break;
+              TaskScope scope(&nested_);
+              (*body_)(i);
+            }
+            nested_.HelpWhileActive();  // no index left to start: serve the chain
+            return flow::continue_msg();
+          }));
+      flow::make_edge(*foreach_start_, *foreach_lanes_.back());
+    }
   });
 }
 
@@ -64,6 +82,8 @@ GraphRunner::~GraphRunner() {
     wave_start_.reset();
     wave_graph_.reset();
     if (graph_) graph_->wait_for_all();
+    foreach_lanes_.clear();
+    foreach_start_.reset();
     nodes_.clear();
     start_.reset();
     graph_.reset();
@@ -77,7 +97,7 @@ void GraphRunner::ForEach(int n, engine::IndexFunctionRef body) {
   body_ = &body;
   started_.store(0, std::memory_order_relaxed);
   try {
-    Trigger(*graph_, *start_);
+    Trigger(*graph_, foreach_lanes_on_ ? *foreach_start_ : *start_);
   } catch (...) {
     body_ = nullptr;
     throw;

@@ -1,9 +1,12 @@
 #pragma once
-// ParallelRunner on a oneTBB flow graph: a broadcast node fans out to one continue_node per index,
-// built once (inside the runner's task_arena) and re-triggered by every ForEach with the body of the
-// moment; wait_for_all is the join (DESIGN.md §3). Exceptions from bodies propagate out of ForEach
-// after the graph is reset. Nested(): a HelpFirstPhase that every node serves before its own body
-// (help_first_phase.h).
+// ParallelRunner on a oneTBB flow graph, built once (inside the runner's task_arena) and re-triggered
+// by every ForEach with the body of the moment; wait_for_all is the join (DESIGN.md §3). ForEach runs
+// on lanes (the default since session 26, docs/performance.md §40): a broadcast node fans out to one
+// continue_node per thread, and each claims the next index from a shared counter until none is left,
+// so a phase of 63 lines costs one task per thread, not 63. SetForEachLanes(false) keeps the graph of
+// one continue_node per index (oneTBB's work stealing over the indices) for comparison. Exceptions
+// from bodies propagate out of ForEach after the graph is reset. Nested(): a HelpFirstPhase that
+// every node serves before each index (help_first_phase.h).
 //
 // Wavefront (ParallelRunner::Wavefront, docs/performance.md §36): a second graph of K steps × (n
 // items + a chain + a join) continue_nodes with the header's edges, built once per size by
@@ -47,6 +50,12 @@ class GraphRunner final : public engine::ParallelRunner {
   ~GraphRunner() override;
 
   void ForEach(int n, engine::IndexFunctionRef body) override;
+  // ForEach on lanes (the default since session 26): one node per thread, each claiming indices in
+  // ascending order from a shared counter until none is left, so a phase costs one task per thread
+  // instead of one per index. false: the graph of a node per index (the comparison in
+  // bench/schedule_bench.cc). Either way every index runs once and writes its own slots: the same bits.
+  void SetForEachLanes(bool on) { foreach_lanes_on_ = on; }
+  bool foreach_lanes() const { return foreach_lanes_on_; }
   int threads() const override { return threads_; }
   engine::ParallelRunner* Nested() override { return &nested_; }
   void Wavefront(int n, int K, engine::WavefrontBody& body) override;
@@ -77,6 +86,9 @@ class GraphRunner final : public engine::ParallelRunner {
   std::unique_ptr<oneapi::tbb::flow::graph> graph_;
   std::unique_ptr<oneapi::tbb::flow::broadcast_node<oneapi::tbb::flow::continue_msg>> start_;
   std::vector<std::unique_ptr<oneapi::tbb::flow::continue_node<oneapi::tbb::flow::continue_msg>>> nodes_;
+  bool foreach_lanes_on_ = true;
+  std::unique_ptr<oneapi::tbb::flow::broadcast_node<oneapi::tbb::flow::continue_msg>> foreach_start_;
+  std::vector<std::unique_ptr<oneapi::tbb::flow::continue_node<oneapi::tbb::flow::continue_msg>>> foreach_lanes_;
 
   void Trigger(oneapi::tbb::flow::graph& g,
                oneapi::tbb::flow::broadcast_node<oneapi::tbb::flow::continue_msg>& start);
