@@ -95,7 +95,7 @@ const char* ToString(StcConnection c);
 struct StcOptions {
   StcSolver solver = StcSolver::kCondensed;
   SparseOrdering ordering = SparseOrdering::kAmd;  // global solver only
-  SparseFactor factor = SparseFactor::kLlt;        // global solver only: CHOLMOD's LLᵀ or LDLᵀ
+  SparseFactor factor = SparseFactor::kLdlt;       // global solver only: CHOLMOD's LDLᵀ (default) or LLᵀ
   bool symmetric = true;  // must be true for kGlobal
   // Central-difference steps for the hull block: translations [m] and rotations [rad]. Relative
   // errors ~ (step/L)² from truncation and eps |f| / (step k) from round-off; both < 1e-6 for hulls.

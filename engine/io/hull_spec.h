@@ -165,7 +165,7 @@ struct CouplingSpec {
   // since its lanes keep each line on its thread (docs/performance.md §37).
   bool wavefront = true;
   OrderingKind ordering = OrderingKind::kAmd;  // StC global
-  FactorKind factorization = FactorKind::kLlt;  // StC global
+  FactorKind factorization = FactorKind::kLdlt;  // StC global (default LDLᵀ since session 26: docs/performance.md §40)
   bool symmetric_tangent = true;           // StC (global requires it)
   ConnectionKind connection = ConnectionKind::kConstraint;  // StC
   double connection_stiffness_factor = 1e3;  // kStiffElement: k_c = factor × EA/L0 of the top element
