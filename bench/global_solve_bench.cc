@@ -204,8 +204,8 @@ const System& TheSystem() {
 }
 
 void PerDof(benchmark::State& state, int n) {
-  state.counters["ns_per_dof"] = benchmark::Counter(static_cast<double>(n), benchmark::Counter::kIsIterationInvariantRate |
-                                                                                benchmark::Counter::kInvert);
+  state.counters["ns_per_dof"] = benchmark::Counter(
+      static_cast<double>(n), benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
   state.counters["dofs"] = n;
 }
 

@@ -119,8 +119,8 @@ void HermiteRunsBaseline(const double* s0, const double* s1, std::size_t stride,
 }
 #ifdef FPS_HAVE_X86_VARIANTS
 [[gnu::target("avx2")]] void HermiteRunsAvx2(const double* s0, const double* s1, std::size_t stride,
-                                             const KinematicsTimeGrid::Run* runs, std::size_t count, double t_s, bool skip_y,
-                                             double* out) {
+                                             const KinematicsTimeGrid::Run* runs, std::size_t count, double t_s,
+                                             bool skip_y, double* out) {
   HermiteRunsBody<Vec4d>(s0, s1, stride, runs, count, t_s, skip_y, out);
 }
 [[gnu::target("avx512f")]] void HermiteRunsAvx512(const double* s0, const double* s1, std::size_t stride,
