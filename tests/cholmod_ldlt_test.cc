@@ -17,6 +17,9 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <Eigen/LU>
+#include <Eigen/QR>
+
+#include "tests/support/cholmod_allocation_counter.h"
 
 namespace fps::engine {
 namespace {
@@ -156,6 +159,134 @@ TEST(CholmodLdlt, NonPositivePivotIsNotPositiveDefinite) {
       EXPECT_GT(s.rcond(), 0.0);
     }
   }
+}
+
+// UpdateBlocks (the global solver's seabed refresh, StcOptions::seabed_tangent_refresh): the factor
+// of A modified by symmetric 3×3 blocks at nodes' DOFs must solve with A + Σ E ΔK Eᵀ as a fresh
+// factorisation of that matrix does. The blocks are indefinite (each has an eigenvalue of each
+// sign, so both CHOLMOD's update and its downdate run), at nodes of every line and at the last
+// node of a line (the one coupled to the border), scaled to 0.4 of the smallest diagonal entry so
+// that A + ΔK stays positive definite. A dropped downdate or update, a block at the wrong rows or
+// the wrong permutation gives an error of O(|ΔK| / |A|) ~ 1e-2, nine orders over the bound.
+struct BlockSet {
+  std::vector<int> first;
+  std::vector<Eigen::Matrix3d> dK;
+};
+
+BlockSet IndefiniteBlocks(const Arrow& m, int lines, int band, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const double scale = 0.4 * m.a.diagonal().minCoeff();
+  BlockSet s;
+  for (int l = 0; l < lines; ++l)
+    for (int node : {1, band / 3 - 1}) {  // an inner node and the border-coupled last one
+      Eigen::Matrix3d q = Eigen::Matrix3d::NullaryExpr([&](Eigen::Index, Eigen::Index) { return u(rng); });
+      q = Eigen::HouseholderQR<Eigen::Matrix3d>(q).householderQ();  // orthonormal columns
+      const Eigen::Vector3d lambda(scale * (0.5 + 0.5 * std::abs(u(rng))), -scale * (0.5 + 0.5 * std::abs(u(rng))),
+                                   scale * u(rng));
+      s.first.push_back(l * band + 3 * node);
+      s.dK.push_back(q * lambda.asDiagonal() * q.transpose());
+    }
+  return s;
+}
+
+Eigen::MatrixXd WithBlocks(const Eigen::MatrixXd& a, const BlockSet& s) {
+  Eigen::MatrixXd b = a;
+  for (std::size_t k = 0; k < s.first.size(); ++k) b.block<3, 3>(s.first[k], s.first[k]) += s.dK[k];
+  return b;
+}
+
+TEST(CholmodLdlt, BlockUpdatesSolveLikeAFreshFactorisation) {
+  constexpr int kLines = 5, kBand = 24;
+  const Arrow m = MakeArrow(kLines, kBand, 41);
+  BlockSet blocks = IndefiniteBlocks(m, kLines, kBand, 5);
+  // Give the blocks as an upper triangle only (what the caller must provide): UpdateBlocks reads no
+  // more, so the lower one is garbage here.
+  BlockSet upper = blocks;
+  for (Eigen::Matrix3d& k : upper.dK) k.triangularView<Eigen::StrictlyLower>().setConstant(1e300);
+  const Eigen::MatrixXd target = WithBlocks(m.a, blocks);
+  const double cond = 1.0 / Eigen::PartialPivLU<Eigen::MatrixXd>(target).rcond();
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  Eigen::VectorXd b(m.n);
+  for (int i = 0; i < m.n; ++i) b(i) = u(rng);
+  const Eigen::VectorXd want = target.llt().solve(b);
+  const Eigen::VectorXd want_a = m.a.llt().solve(b);
+  for (SparseOrdering o : {SparseOrdering::kNatural, SparseOrdering::kAmd}) {
+    CholmodSolver s;
+    s.Analyze(m.n, m.col_ptr, m.row_index, o, SparseFactor::kLdlt);
+    Load(m, &s);
+    ASSERT_TRUE(s.Factorize()) << s.last_error();
+    const double nnz = s.factor_nnz();
+    // In two calls (the second on the first's result), then solved.
+    const int half = static_cast<int>(blocks.first.size()) / 2;
+    ASSERT_TRUE(s.UpdateBlocks(half, upper.first.data(), upper.dK.data())) << s.last_error();
+    ASSERT_TRUE(s.UpdateBlocks(static_cast<int>(blocks.first.size()) - half, upper.first.data() + half,
+                               upper.dK.data() + half))
+        << s.last_error();
+    EXPECT_EQ(s.block_updates(), static_cast<long>(blocks.first.size()));
+    EXPECT_EQ(s.factor_nnz(), nnz) << "the pattern must not change";
+    Eigen::VectorXd x = b;
+    s.Solve(x.data());
+    const double err = (x - want).lpNorm<Eigen::Infinity>() / want.lpNorm<Eigen::Infinity>();
+    const double moved = (want - want_a).lpNorm<Eigen::Infinity>() / want.lpNorm<Eigen::Infinity>();
+    std::printf("%s: %zu blocks, cond1 %.3e, forward error %.3e (bound %.3e); the blocks move the solution by %.3e\n",
+                ToString(o), blocks.first.size(), cond, err, kForwardErrorFactor * kEps * cond, moved);
+    EXPECT_LE(err, kForwardErrorFactor * kEps * cond) << ToString(o);
+    EXPECT_GT(moved, 1e6 * kForwardErrorFactor * kEps * cond) << "the blocks must matter";
+    EXPECT_EQ((s.DenseMatrix() - m.a).cwiseAbs().maxCoeff(), 0.0) << "values() stay the factorised matrix";
+    // Factorised again, the factor is A's.
+    ASSERT_TRUE(s.Factorize()) << s.last_error();
+    Eigen::VectorXd y = b;
+    s.Solve(y.data());
+    EXPECT_LE((y - want_a).lpNorm<Eigen::Infinity>() / want_a.lpNorm<Eigen::Infinity>(),
+              kForwardErrorFactor * kEps / Eigen::PartialPivLU<Eigen::MatrixXd>(m.a).rcond());
+  }
+}
+
+// A downdate that leaves the matrix indefinite is refused, the factor then needs Factorize, and
+// after it blocks apply again.
+TEST(CholmodLdlt, BlockUpdateToAnIndefiniteMatrixIsRefused) {
+  const Arrow m = MakeArrow(3, 12, 13);
+  CholmodSolver s;
+  s.Analyze(m.n, m.col_ptr, m.row_index, SparseOrdering::kAmd, SparseFactor::kLdlt);
+  Load(m, &s);
+  ASSERT_TRUE(s.Factorize());
+  const int first = 12 + 3;  // line 1, node 1
+  const Eigen::Matrix3d minus = -2.0 * m.a.block<3, 3>(first, first);
+  EXPECT_FALSE(s.UpdateBlocks(1, &first, &minus));
+  EXPECT_NE(s.last_error().find("not positive definite"), std::string::npos) << s.last_error();
+  EXPECT_FALSE(s.UpdateBlocks(1, &first, &minus)) << "an unusable factor is not modified";
+  ASSERT_TRUE(s.Factorize());
+  const Eigen::Matrix3d plus = Eigen::Matrix3d::Identity();
+  EXPECT_TRUE(s.UpdateBlocks(1, &first, &plus)) << s.last_error();
+}
+
+// Once ReserveBlockUpdates has sized the work arrays and a first call has sized CHOLMOD's
+// workspace, block updates allocate nothing, nor do the factorisations and solves after them
+// (CHOLMOD's malloc counted through SuiteSparse_config; C++'s containers are sized beforehand).
+TEST(CholmodLdlt, BlockUpdatesDoNotAllocate) {
+  constexpr int kLines = 4, kBand = 18;
+  const Arrow m = MakeArrow(kLines, kBand, 17);
+  const BlockSet blocks = IndefiniteBlocks(m, kLines, kBand, 3);
+  CholmodSolver s;
+  s.Analyze(m.n, m.col_ptr, m.row_index, SparseOrdering::kAmd, SparseFactor::kLdlt);
+  s.ReserveBlockUpdates(static_cast<int>(blocks.first.size()));
+  Load(m, &s);
+  ASSERT_TRUE(s.Factorize());
+  ASSERT_TRUE(s.UpdateBlocks(static_cast<int>(blocks.first.size()), blocks.first.data(), blocks.dK.data()));
+  ASSERT_TRUE(s.Factorize());
+  Eigen::VectorXd x = Eigen::VectorXd::Ones(m.n);
+  s.Solve(x.data());  // the first solve sizes cholmod_solve2's workspace
+  test::CholmodAllocationCounter count;
+  const bool ok = s.UpdateBlocks(static_cast<int>(blocks.first.size()), blocks.first.data(), blocks.dK.data());
+  const bool refactored = s.Factorize();
+  s.Solve(x.data());  // twice: cholmod_solve2's workspace kept (CholmodSolver::Solve)
+  s.Solve(x.data());
+  const long allocations = count.allocations();
+  EXPECT_TRUE(ok);
+  EXPECT_TRUE(refactored);
+  EXPECT_EQ(allocations, 0);
 }
 
 }  // namespace

@@ -15,6 +15,7 @@
 #include "engine/coupling/strong_coupling.h"
 #include "tasks/graph/graph_runner.h"
 #include "tests/support/allocation_counter.h"
+#include "tests/support/cholmod_allocation_counter.h"
 #include "tests/support/moored_hull_case.h"
 #include "tests/support/compare.h"
 
@@ -27,8 +28,8 @@ namespace {
 // tensions up to 414 kN, never slack; at H = 6 m, T = 12 s the chains snap and two runs that differ
 // at round-off level part ways physically, no use for comparing Newton matrices).
 constexpr double kDt_s = 0.05;
-Scenario TouchdownCase(double refresh) {
-  Scenario sc = test::MooredSemisubScenario(CouplingKind::kStcCondensed, kDt_s, 25.0, 4.0, 14.0, 5.0);
+Scenario TouchdownCase(double refresh, CouplingKind kind = CouplingKind::kStcCondensed) {
+  Scenario sc = test::MooredSemisubScenario(kind, kDt_s, 25.0, 4.0, 14.0, 5.0);
   sc.analysis.coupling.seabed_tangent_refresh = refresh;
   return sc;
 }
@@ -37,6 +38,8 @@ struct Series {
   std::vector<double> state;  // per step: CG position and Euler angles, then every top tension
   long iterations = 0;
   long refreshes = 0;
+  long blocks = 0;     // the global solver's node blocks updated into its factor
+  long tangents = 0;   // whole-system tangents (global: factorisations)
   int cuts = 0;
   double max_axial_stiffness_N_m = 0.0;  // max EA/L0 over the lines' elements
 };
@@ -58,6 +61,9 @@ Series March(const Scenario& sc, ParallelRunner* runner, int steps) {
     for (int i = 0; i < sys.num_lines(); ++i) r.state.push_back(sys.line(i).top_force().norm());
   }
   r.refreshes = sys.strong()->timings().seabed_refreshes;
+  r.blocks = sys.strong()->timings().seabed_blocks;
+  r.tangents = sys.strong()->timings().tangents;
+  EXPECT_EQ(sys.strong()->timings().seabed_block_fallbacks, 0);
   for (int i = 0; i < sys.num_lines(); ++i)
     for (const ElementProps& e : sys.line(i).model().elements)
       r.max_axial_stiffness_N_m = std::max(r.max_axial_stiffness_N_m, e.EA / e.L0);
@@ -93,21 +99,25 @@ TEST(StcSeabedRefresh, SameSolutionInFewerIterations) {
   }
 }
 
-// The refresh decision is per line (its own nodes), the 6×6 sums in line order: the same bits on the
-// graph runner with 1 and 2 threads as serially.
+// The refresh decision is per line (its own nodes), the 6×6 sums and the global solver's block
+// updates in line order: the same bits on the graph runner with 1 and 2 threads as serially, for
+// either solver.
 TEST(StcSeabedRefresh, SameBitsForAnyThreadCount) {
   SerialRunner serial;
-  const Scenario sc = TouchdownCase(0.1);
-  constexpr int kShort = 120;
-  const Series ref = March(sc, &serial, kShort);
-  ASSERT_GT(ref.refreshes, 0);
-  for (int threads : {1, 2}) {
-    tasks::GraphRunner graph(static_cast<int>(sc.lines.size()), threads);
-    const Series r = March(sc, &graph, kShort);
-    ASSERT_EQ(r.state.size(), ref.state.size());
-    EXPECT_EQ(test::DifferingDoubles(r.state, ref.state), 0) << threads << " threads";
-    EXPECT_EQ(r.iterations, ref.iterations) << threads << " threads";
-    EXPECT_EQ(r.refreshes, ref.refreshes) << threads << " threads";
+  for (CouplingKind kind : {CouplingKind::kStcCondensed, CouplingKind::kStcGlobal}) {
+    const Scenario sc = TouchdownCase(0.1, kind);
+    constexpr int kShort = 120;
+    const Series ref = March(sc, &serial, kShort);
+    ASSERT_GT(ref.refreshes + ref.blocks, 0);
+    for (int threads : {1, 2}) {
+      tasks::GraphRunner graph(static_cast<int>(sc.lines.size()), threads);
+      const Series r = March(sc, &graph, kShort);
+      ASSERT_EQ(r.state.size(), ref.state.size());
+      EXPECT_EQ(test::DifferingDoubles(r.state, ref.state), 0) << threads << " threads";
+      EXPECT_EQ(r.iterations, ref.iterations) << threads << " threads";
+      EXPECT_EQ(r.refreshes, ref.refreshes) << threads << " threads";
+      EXPECT_EQ(r.blocks, ref.blocks) << threads << " threads";
+    }
   }
 }
 
@@ -125,6 +135,59 @@ TEST(StcSeabedRefresh, RefreshingStepsDoNotAllocate) {
   g_counting = false;
   EXPECT_EQ(g_allocations.load(), 0);
   EXPECT_GT(sys.strong()->timings().seabed_refreshes, before) << "the steps measured must refresh lines";
+}
+
+// The global solver's form (rank updates of its LDLᵀ factor at the stale nodes, StcOptions::
+// seabed_tangent_refresh): the same root as without it, within the Newton tolerance (the bounds of
+// SameSolutionInFewerIterations), in fewer whole-system iterations and factorisations; never for
+// the condensed solver, nor with the LLᵀ factor (which CHOLMOD cannot update in place).
+TEST(StcSeabedRefresh, GlobalSolverSameSolutionFewerIterationsAndFactorisations) {
+  SerialRunner serial;
+  const Series off = March(TouchdownCase(0.0, CouplingKind::kStcGlobal), &serial, kSteps);
+  const Series on = March(TouchdownCase(0.1, CouplingKind::kStcGlobal), &serial, kSteps);
+  ASSERT_EQ(off.state.size(), on.state.size());
+  const auto [pos, ten, ten_max] = test::MaxPoseTensionDifference(off.state, on.state, kSteps);
+  std::printf("global, seabed refresh off vs 0.1, %d steps: Newton iterations %ld vs %ld, factorisations %ld vs %ld "
+              "(%ld node blocks updated), cuts %d vs %d; max CG/angle difference %.3e, max top-tension difference "
+              "%.3e N (bound %.3e N) of %.3e N\n",
+              kSteps, off.iterations, on.iterations, off.tangents, on.tangents, on.blocks, off.cuts, on.cuts, pos, ten,
+              off.max_axial_stiffness_N_m * 1e-5, ten_max);
+  constexpr double kSameRoot_m = 1e-5;  // as in SameSolutionInFewerIterations
+  EXPECT_LE(pos, kSameRoot_m);
+  EXPECT_LE(ten, off.max_axial_stiffness_N_m * kSameRoot_m);
+  EXPECT_EQ(off.blocks, 0);
+  EXPECT_GT(on.blocks, 0) << "the case must exercise the refresh";
+  EXPECT_EQ(on.refreshes, 0) << "the global solver refreshes blocks, not line factorisations";
+  EXPECT_LT(on.iterations, off.iterations);
+  EXPECT_LT(on.tangents, off.tangents);
+  Scenario llt = TouchdownCase(0.1, CouplingKind::kStcGlobal);
+  llt.analysis.coupling.factorization = FactorKind::kLlt;
+  EXPECT_EQ(March(llt, &serial, 60).blocks, 0);
+  EXPECT_EQ(March(TouchdownCase(0.1), &serial, 60).blocks, 0);
+}
+
+// No heap allocation in global steps that update blocks: C++'s operator new and CHOLMOD's own
+// malloc, calloc and realloc counted (before session 27 every cholmod_solve2 allocated its
+// workspace again, 587 kB in the case study: CholmodSolver::Solve).
+TEST(StcSeabedRefresh, GlobalSolverUpdatingStepsDoNotAllocate) {
+  SerialRunner serial;
+  FloatingSystem sys(TouchdownCase(0.1, CouplingKind::kStcGlobal), &serial);
+  ASSERT_TRUE(sys.SolveStatics().converged);
+  sys.StartDynamics();
+  for (int n = 0; n < 120; ++n) ASSERT_TRUE(sys.Step(kDt_s).ok);
+  const long before = sys.strong()->timings().seabed_blocks;
+  long cholmod_allocations = 0;
+  {
+    test::CholmodAllocationCounter count;
+    g_allocations = 0;
+    g_counting = true;
+    for (int n = 0; n < 60; ++n) sys.Step(kDt_s);
+    g_counting = false;
+    cholmod_allocations = count.allocations();
+  }
+  EXPECT_EQ(g_allocations.load(), 0);
+  EXPECT_EQ(cholmod_allocations, 0);
+  EXPECT_GT(sys.strong()->timings().seabed_blocks, before) << "the steps measured must update blocks";
 }
 
 }  // namespace

@@ -665,6 +665,8 @@ std::vector<std::pair<std::string, long>> FloatingSystem::StcCounts() const {
           {"hull_jacobians", t.hull_jacobians},
           {"hull_loads_reused", t.hull_loads_reused},
           {"seabed_refreshes", t.seabed_refreshes},
+          {"seabed_blocks", t.seabed_blocks},
+          {"seabed_block_fallbacks", t.seabed_block_fallbacks},
           {"nested_lines", t.nested_lines},
           {"nested_corrections", t.nested_corrections},
           {"nested_undone", t.nested_undone}};

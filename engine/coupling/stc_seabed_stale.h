@@ -29,28 +29,32 @@
 namespace fps::engine {
 
 // band(j): the touchdown smoothing band of line node j (LineSolver::seabed_band_m).
+// on_stale(u, K_u): called for each stale node in the order visited, with its block now (zero off the
+// seabed); true stops the scan. The result: some node was stale.
 // Inlined into its caller: as a function of its own it cost 15 % more instructions (1.09 G against
 // 0.95 G over the 15 s case study, docs §30).
-template <class Band>
-[[gnu::always_inline]] inline bool SeabedBlocksStale(const SeabedModel& sb, const double* contact, Band&& band, int nu,
+template <class Band, class OnStale>
+[[gnu::always_inline]] inline bool SeabedBlocksVisit(const SeabedModel& sb, const double* contact, Band&& band, int nu,
                                                      const double* d, const double* v, const TangentWeights& w,
                                                      double eta, const double* mass, const Mat3* kt,
-                                                     const std::uint8_t* nonzero, int end) {
+                                                     const std::uint8_t* nonzero, int end, OnStale&& on_stale) {
   if (!sb.enabled) return false;
   const double z_b = sb.z_m;
   const double eta_wm = eta * w.mass;
   Vec3 g;
   Mat3 K;
+  bool any = false;
+  // Judges node u and leaves its block now in K.
   auto node_stale = [&](int u, bool below) {
     const double limit = eta_wm * mass[u];
     const double* const b = kt[u].data();
     bool over = false;
+    K.setZero();
     if (!below) {  // K = 0: |0 − kt| = |kt|
       for (int k = 0; k < 9; ++k) over |= std::abs(b[k]) > limit;
       return over;
     }
     const int j = u + 1;
-    K.setZero();
     g.setZero();
     EvaluateSeabedNode(sb, contact[j], Eigen::Map<const Vec3>(d + 3 * u), Eigen::Map<const Vec3>(v + 3 * u), &g, &w,
                        &K, band(j));
@@ -58,22 +62,37 @@ template <class Band>
     for (int k = 0; k < 9; ++k) over |= std::abs(a[k] - b[k]) > limit;
     return over;
   };
+  auto stale = [&](int u, bool below) {
+    if (!node_stale(u, below)) return false;
+    any = true;
+    return static_cast<bool>(on_stale(u, static_cast<const Mat3&>(K)));
+  };
   for (int u = 0; u < end; ++u) {
     const bool below = d[3 * u + 2] < z_b;
     // Off the seabed now and without a block: |K − kt| = 0, not stale (no K formed).
     if (!below && !nonzero[u]) continue;
-    if (node_stale(u, below)) return true;
+    if (stale(u, below)) return true;
   }
   int u = end;
   for (; u + 4 <= nu; u += 4) {
     const double* const z = d + 3 * u + 2;
     if (!((z[0] < z_b) | (z[3] < z_b) | (z[6] < z_b) | (z[9] < z_b))) continue;
     for (int k = u; k < u + 4; ++k)
-      if (d[3 * k + 2] < z_b && node_stale(k, true)) return true;
+      if (d[3 * k + 2] < z_b && stale(k, true)) return true;
   }
   for (; u < nu; ++u)
-    if (d[3 * u + 2] < z_b && node_stale(u, true)) return true;
-  return false;
+    if (d[3 * u + 2] < z_b && stale(u, true)) return true;
+  return any;
+}
+
+// The verdict alone: stops at the first stale node.
+template <class Band>
+[[gnu::always_inline]] inline bool SeabedBlocksStale(const SeabedModel& sb, const double* contact, Band&& band, int nu,
+                                                     const double* d, const double* v, const TangentWeights& w,
+                                                     double eta, const double* mass, const Mat3* kt,
+                                                     const std::uint8_t* nonzero, int end) {
+  return SeabedBlocksVisit(sb, contact, band, nu, d, v, w, eta, mass, kt, nonzero, end,
+                           [](int, const Mat3&) { return true; });
 }
 
 }  // namespace fps::engine

@@ -165,6 +165,23 @@ StrongCoupling::StrongCoupling(std::vector<LineSolver*> lines, std::vector<Vec3>
   if (options_.solver == StcSolver::kGlobal) {
     cholmod_ = std::make_unique<CholmodSolver>();
     BuildGlobalPattern();
+    global_refresh_ = options_.seabed_tangent_refresh > 0.0 && options_.factor == SparseFactor::kLdlt;
+    if (global_refresh_) {
+      // Every unknown node of every truss line may be stale at once: the work arrays for that.
+      seabed_du_.resize(n);
+      seabed_dk_.resize(n);
+      std::size_t nodes = 0;
+      for (int i : local_) {
+        if (is_frame(i)) continue;
+        const std::size_t nu = seabed_kt_[i].size();
+        seabed_du_[i].reserve(nu);
+        seabed_dk_[i].reserve(nu);
+        nodes += nu;
+      }
+      update_first_.reserve(nodes);
+      update_dk_.reserve(nodes);
+      cholmod_->ReserveBlockUpdates(static_cast<int>(nodes));
+    }
   }
 }
 
@@ -375,7 +392,7 @@ bool StrongCoupling::Evaluate(const double* d, const double* v, const double* ab
   const bool condensed = options_.solver == StcSolver::kCondensed;
   // StcOptions::seabed_tangent_refresh: lines whose seabed tangent went stale get a fresh one in an
   // evaluation without a tangent (after the first tangent; condensed solver only).
-  const bool refresh_on = condensed && options_.seabed_tangent_refresh > 0.0;
+  const bool refresh_on = (condensed && options_.seabed_tangent_refresh > 0.0) || global_refresh_;
   if (w != nullptr) {
     w_last_ = *w;
     have_w_last_ = true;
@@ -476,6 +493,13 @@ bool StrongCoupling::Evaluate(const double* d, const double* v, const double* ab
   }
   if (w == nullptr) {
     timings_.hull += Seconds(t1, Clock::now());
+    if (global_refresh_ && have_w_last_ && !UpdateGlobalSeabedBlocks()) {
+      // The modified matrix is not positive definite: a whole tangent at the last weights instead
+      // (the same state, so the same residual).
+      ++timings_.seabed_block_fallbacks;
+      const TangentWeights wl = w_last_;
+      return Evaluate(d, v, abar, inertia, force, &wl);
+    }
     bool any = false;
     for (int i = 0; i < num_lines(); ++i) {
       if (!refreshed_[i]) continue;
@@ -509,9 +533,13 @@ bool StrongCoupling::EvaluateTrussLine(int i, const double* d, const double* v, 
   LineSolver& L = *lines_[i];
   const int o = offset_[i];
   const TangentWeights* wl = w;
-  if (w == nullptr && refresh_on && have_w_last_ && SeabedTangentStale(i, d + o, v + o, w_last_, false)) {
-    wl = &w_last_;
-    refreshed_[i] = 1;
+  if (w == nullptr && refresh_on && have_w_last_) {
+    if (options_.solver == StcSolver::kGlobal) {
+      CollectSeabedBlocks(i, d + o, v + o, w_last_);
+    } else if (SeabedTangentStale(i, d + o, v + o, w_last_, false)) {
+      wl = &w_last_;
+      refreshed_[i] = 1;
+    }
   }
   const bool ok = L.Evaluate(d + o, v + o, abar + o, inertia + o, force + o, wl);
   if (wl != nullptr && ok) {
@@ -778,6 +806,59 @@ bool StrongCoupling::SeabedTangentStale(int i, const double* d, const double* v,
   }
   seabed_kt_end_[i] = end;
   return false;
+}
+
+void StrongCoupling::CollectSeabedBlocks(int i, const double* d, const double* v, const TangentWeights& w) {
+  std::vector<int>& du = seabed_du_[i];
+  std::vector<Mat3>& dk = seabed_dk_[i];
+  du.clear();
+  dk.clear();
+  LineSolver& L = *lines_[i];
+  const SeabedModel& sb = L.model().seabed;
+  if (!sb.enabled) return;
+  Mat3* const kt = seabed_kt_[i].data();
+  std::uint8_t* const nonzero = seabed_kt_nonzero_[i].data();
+  const double* const contact = L.model().node_contact_m2.data();
+  auto band = [&L](int j) { return L.seabed_band_m(j); };
+  int end = seabed_kt_end_[i];
+  // Renewing kt[u] inside the scan is safe: the scan reads kt[u] only when it judges node u. The
+  // precondition (kt = 0 from end on) stays true with end grown to cover a new block.
+  SeabedBlocksVisit(sb, contact, band, static_cast<int>(seabed_kt_[i].size()), d, v, w,
+                    options_.seabed_tangent_refresh, node_mass_[i].data(), kt, nonzero, seabed_kt_end_[i],
+                    [&](int u, const Mat3& K) {
+                      const Mat3 delta = K - kt[u];
+                      du.push_back(u);
+                      dk.push_back(0.5 * (delta + delta.transpose()));
+                      L.AddToTangentDiagonal(u, dk.back());
+                      kt[u] = K;
+                      nonzero[u] = !K.isZero(0.0);
+                      if (nonzero[u]) end = std::max(end, u + 1);
+                      return false;
+                    });
+  seabed_kt_end_[i] = end;
+  // The line's own factorisation (the nesting's, RefineLine) is then of the old tangent: renewed there.
+  if (!du.empty()) line_factored_[i] = 0;
+}
+
+bool StrongCoupling::UpdateGlobalSeabedBlocks() {
+  update_first_.clear();
+  update_dk_.clear();
+  for (int i = 0; i < num_lines(); ++i) {
+    if (is_frame(i) || seabed_du_[i].empty()) continue;
+    for (std::size_t k = 0; k < seabed_du_[i].size(); ++k) {
+      update_first_.push_back(offset_[i] + 3 * seabed_du_[i][k]);
+      update_dk_.push_back(seabed_dk_[i][k]);
+    }
+    seabed_du_[i].clear();
+    seabed_dk_[i].clear();
+  }
+  if (update_first_.empty()) return true;
+  const auto t0 = Clock::now();
+  const bool ok = cholmod_->UpdateBlocks(static_cast<int>(update_first_.size()), update_first_.data(),
+                                         update_dk_.data());
+  timings_.factorize += Seconds(t0, Clock::now());
+  timings_.seabed_blocks += static_cast<long>(update_first_.size());
+  return ok;
 }
 
 void StrongCoupling::Solve(double* rhs) {

@@ -130,6 +130,11 @@ struct StcOptions {
   // riser node on the default seabed, Δt = 0.01 s), and the damper's tangent varies as fast across
   // the touchdown band; the old factorisation then throws the node through the seabed and back
   // (docs/performance.md §19). Only the Newton matrix changes, never the residual.
+  // Global solver (its LDLᵀ factor; not with LLᵀ): the same test, node by node, and every node over
+  // the limit has its block's change sym(K_sb(now)) − sym(K_sb(factorised)) applied to the global
+  // factor by rank-one updates and downdates (CholmodSolver::UpdateBlocks) instead of a new
+  // factorisation; the rest of the matrix stays the last tangent's. A refused update (the modified
+  // matrix not positive definite) gives a full tangent at the weights of the last one.
   double seabed_tangent_refresh = 0.1;
   // Nested line iterations (either solver; truss lines with the constraint connection; 0 = off): at
   // most this many Newton corrections of a line on its own per whole-system iteration
@@ -163,7 +168,9 @@ struct StcTimings {
   long evaluations = 0, tangents = 0, solves = 0;
   long hull_jacobians = 0;  // central-difference hull Jacobians computed (12 hull evaluations each)
   long hull_loads_reused = 0;  // Evaluate's hull loads taken from the memo (same state, same step)
-  long seabed_refreshes = 0;   // line tangents refreshed by StcOptions::seabed_tangent_refresh
+  long seabed_refreshes = 0;   // line tangents refreshed by StcOptions::seabed_tangent_refresh (condensed)
+  long seabed_blocks = 0;      // global solver: node blocks rank-updated into its factor by the same test
+  long seabed_block_fallbacks = 0;  // global: updates refused (not positive definite), a full tangent instead
   double exchange = 0.0;    // in StcReduction::GatherLines (lines over processes; waiting included)
   long exchanges = 0;
   double nested = 0.0;      // StcOptions::line_iterations: the lines' own corrections and evaluations
@@ -264,6 +271,11 @@ class StrongCoupling final : public NewmarkSystem {
   // (the line's own DOF arrays) with weights w, compared with seabed_kt_[i] (true: stale); with
   // store, written there instead (after a tangent). No allocation.
   bool SeabedTangentStale(int i, const double* d, const double* v, const TangentWeights& w, bool store);
+  // The global solver's form: every stale node of line i (the same test) has its block's change
+  // recorded in seabed_dk_[i] (symmetric part, the global matrix's) and its stored block renewed.
+  void CollectSeabedBlocks(int i, const double* d, const double* v, const TangentWeights& w);
+  // Applies the recorded changes of every line, in line order, to the global factor; false if refused.
+  bool UpdateGlobalSeabedBlocks();
   // Evaluate's part for truss line i (its top kinematics set): the line's Evaluate at the system
   // arrays d ... force (offset here), with the seabed refresh when refresh_on (sets refreshed_[i]),
   // and after a tangent its T_i, k_w_, S_i. False if the line's factorisation failed.
@@ -333,6 +345,13 @@ class StrongCoupling final : public NewmarkSystem {
   TangentWeights w_last_;
   bool have_w_last_ = false;
   std::vector<char> refreshed_;
+  // Global solver: per line, the stale nodes of the last Evaluate and their blocks' changes; all of
+  // them in line order for CholmodSolver::UpdateBlocks.
+  std::vector<std::vector<int>> seabed_du_;
+  std::vector<std::vector<Mat3>> seabed_dk_;
+  std::vector<int> update_first_;
+  std::vector<Mat3> update_dk_;
+  bool global_refresh_ = false;  // the global solver's seabed refresh is on (LDLᵀ, threshold > 0)
   int failed_line_ = -1;
   bool nesting_ = false;  // StcOptions::line_iterations > 0 with the constraint connection
   // Per line: its ldlt()/factorization() holds the factorisation of its last tangent (always with the

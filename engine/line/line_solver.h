@@ -136,6 +136,10 @@ class LineSolver final : public NewmarkSystem {
   // need K_II⁻¹ of only the few lines they correct). The same bits as kSymmetricLdlt's own call
   // (Evaluate without weights leaves the tangent alone). False if a pivot fails; no allocation.
   bool FactorizeAssembledTangent() { return ldlt_.Factorize(J_); }
+  // Adds dK (symmetric) to the assembled tangent's diagonal block b, unknown node b: StrongCoupling's
+  // global seabed refresh keeps the line's tangent equal to its rows of the global factor. No
+  // factorisation is updated (FactorizeAssembledTangent).
+  void AddToTangentDiagonal(int b, const Mat3& dK) { J_.diag[b] += dK; }
   TangentMode tangent_mode() const { return tangent_mode_; }
 
   // Unknown-node DOF vector from the current state (for the integrator): nodes 1..n-2, and the top

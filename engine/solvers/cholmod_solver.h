@@ -44,6 +44,23 @@ class CholmodSolver {
   // Solves A x = b in place.
   void Solve(double* b);
 
+  // Modifies the LDLᵀ factor in place to that of A + Σ_k E_k ΔK_k E_kᵀ (E_k: the three given DOFs
+  // first_dof[k] .. first_dof[k] + 2, ΔK_k symmetric, its upper triangle read), where A is the
+  // matrix of the current factor, without refactorising: each ΔK_k = Σ_j λ_j u_j u_jᵀ (its
+  // eigen-decomposition) becomes rank-one updates √λ_j u_j (λ_j > 0) and downdates √−λ_j u_j
+  // (λ_j < 0), all updates first so that every intermediate matrix stays at least as positive as
+  // the final one, applied by cholmod_updown along the elimination tree (a cost proportional to
+  // the columns of L below the DOFs, not to the whole factor). Each block's three DOFs must be
+  // coupled in the pattern (a dense 3×3 diagonal block, as every node of the coupled system has),
+  // so the factor's pattern does not change and nothing is allocated once ReserveBlockUpdates has
+  // sized the work arrays. LDLᵀ factor only (SparseFactor::kLdlt), after a successful Factorize.
+  // values() is not changed: it stays the matrix last factorised. False (the factor is then no
+  // longer usable: Factorize again) if a pivot of the modified factor is not > 0 or CHOLMOD fails.
+  bool UpdateBlocks(int count, const int* first_dof, const Eigen::Matrix3d* dK);
+  // Sizes UpdateBlocks' work arrays for up to `blocks` blocks per call (larger calls allocate).
+  void ReserveBlockUpdates(int blocks);
+  long block_updates() const { return block_updates_; }  // blocks applied by UpdateBlocks so far
+
   // Nonzeros of the factor L (fill-in), after Factorize.
   double factor_nnz() const;
   // CHOLMOD's rough reciprocal condition estimate of A after Factorize (cholmod_rcond: the ratio of
@@ -68,7 +85,13 @@ class CholmodSolver {
   // column k (CHOLMOD's fill-reducing ordering, found once); map_[k]: where given entry k sits in
   // the stored upper triangle of P A Pᵀ, which CHOLMOD factorises in natural order (Analyze).
   std::vector<int> col_ptr_, row_index_, perm_, map_;
+  std::vector<int> inv_perm_;  // inv_perm_[perm_[k]] = k
   std::vector<double> values_;
+  // UpdateBlocks' columns, in the factor's numbering: updates then downdates, three rows each.
+  std::vector<int> up_rows_, down_rows_;
+  std::vector<double> up_values_, down_values_;
+  long block_updates_ = 0;
+  bool ApplyColumns(bool update, int columns, const int* rows, const double* values);
 };
 
 }  // namespace fps::engine
