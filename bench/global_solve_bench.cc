@@ -16,6 +16,11 @@
 // EA/L = 2.2e8 N/m, T/L = 3e5 N/m (the case study's chain, 5 m elements, 1.5 MN), and on each node's
 // diagonal the Newmark mass term m / (β dt²) = 5.8e7 N/m (1 440 kg at dt 0.01 s); the hull's own 6×6
 // block diagonal (5e9 N/m, 5e12 N m/rad) plus the lines' top blocks through T_i.
+//
+// BM_GlobalSeabedUpdate: StC-global's seabed refresh (StcOptions::seabed_tangent_refresh) on the same
+// factor: `nodes` touchdowns a call (node 20 of that many lines gains the seabed's vertical stiffness,
+// 2.3× the node's mass term, with a lateral friction block; the next call lifts them off again), by
+// CholmodSolver::UpdateBlocks, against refactorising (BM_GlobalCholmod/ldlt:1/solve:0).
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -243,6 +248,66 @@ void BM_GlobalCholmod(benchmark::State& state) {
   RunSolver(state, true, state.range(0) == 0 ? SparseFactor::kLlt : SparseFactor::kLdlt, state.range(1) == 1);
 }
 BENCHMARK(BM_GlobalCholmod)->ArgsProduct({{0, 1}, {0, 1}})->ArgNames({"ldlt", "solve"})->Unit(benchmark::kMicrosecond);
+
+// nodes: touchdowns a call (see the header); the first call's result is checked against a fresh
+// factorisation of the modified matrix (within kAgreement, else skipped).
+void BM_GlobalSeabedUpdate(benchmark::State& state) {
+  const System& s = TheSystem();
+  const int nodes = static_cast<int>(state.range(0));
+  Global g(s, SparseFactor::kLdlt);
+  if (!g.Factorize()) {
+    state.SkipWithError("factorisation failed");
+    return;
+  }
+  constexpr double kMassTerm = 5.8e7;  // the nodes' Newmark mass term (see the header)
+  Mat3 touch = Mat3::Zero();
+  touch(2, 2) = 2.3 * kMassTerm;
+  touch(0, 0) = touch(1, 1) = 0.2 * kMassTerm;
+  touch(0, 2) = touch(2, 0) = 0.05 * kMassTerm;
+  const Mat3 lift = -touch;
+  std::vector<int> first;
+  for (int k = 0; k < nodes; ++k) first.push_back(s.Offset(k % kLines) + 3 * 20);
+  std::vector<Mat3> on(first.size(), touch), off(first.size(), lift);
+  {  // the check: the updated factor against a new one of the modified matrix
+    Global fresh(s, SparseFactor::kLdlt);
+    std::vector<int> col_ptr, row;
+    std::vector<double> values;
+    GlobalPattern(s, &col_ptr, &row, &values);
+    for (int f : first)
+      for (int c = 0; c < 3; ++c)
+        for (int k = col_ptr[static_cast<std::size_t>(f + c)]; k < col_ptr[static_cast<std::size_t>(f + c) + 1]; ++k) {
+          const int r = row[static_cast<std::size_t>(k)];
+          if (r >= f && r <= f + c) fresh.values[static_cast<std::size_t>(k)] += touch(r - f, c);
+        }
+    std::vector<double> x = RightHandSide(s.n), y = x;
+    if (!fresh.Factorize() || !g.solver.UpdateBlocks(nodes, first.data(), on.data())) {
+      state.SkipWithError("factorisation or update failed");
+      return;
+    }
+    fresh.solver.Solve(x.data());
+    g.solver.Solve(y.data());
+    double diff = 0.0, scale = 0.0;
+    for (int k = 0; k < s.n; ++k) {
+      diff = std::max(diff, std::abs(x[static_cast<std::size_t>(k)] - y[static_cast<std::size_t>(k)]));
+      scale = std::max(scale, std::abs(x[static_cast<std::size_t>(k)]));
+    }
+    if (!(diff <= kAgreement * scale)) {
+      state.SkipWithError(("updated and fresh factors differ by " + std::to_string(diff / scale)).c_str());
+      return;
+    }
+    if (!g.solver.UpdateBlocks(nodes, first.data(), off.data())) {
+      state.SkipWithError("update failed");
+      return;
+    }
+  }
+  bool down = false;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(g.solver.UpdateBlocks(nodes, first.data(), down ? off.data() : on.data()));
+    down = !down;
+  }
+  state.counters["blocks"] = nodes;
+}
+BENCHMARK(BM_GlobalSeabedUpdate)->Arg(1)->Arg(10)->Arg(30)->ArgName("nodes")->Unit(benchmark::kMicrosecond);
 
 // solve: 0 the 63 line factorisations and the reduction, 1 the sweeps and the reduced solve.
 void BM_Condensation(benchmark::State& state) { RunSolver(state, false, SparseFactor::kLlt, state.range(0) == 1); }

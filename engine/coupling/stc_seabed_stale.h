@@ -7,7 +7,9 @@
 // weights w; zero off the seabed), kt[u] the one in the line's factorisation. The line is stale when
 //   max_ab |K_u − kt[u]|_ab > (eta w.mass) mass[u]   for some u.
 // Given: nonzero[u] = (kt[u] != 0), and kt[u] = 0 for every u >= end (the store keeps end = 1 + the
-// last nonzero u).
+// last nonzero u). SeabedBlocksStale stops at the first stale node (the condensed solver refreshes
+// the whole line); SeabedBlocksVisit hands every stale node and its block now to a visitor (the
+// global solver updates those nodes' blocks in its factor).
 //
 // Why this form (session 21, docs/performance.md §30): the plain loop, node by node through the
 // per-line vectors with Eigen's (K − kt).cwiseAbs().maxCoeff(), took 14 instructions for each of a

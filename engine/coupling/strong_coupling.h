@@ -151,10 +151,11 @@ struct StcOptions {
   // meets the same tests as without nesting. Lines over processes: each part nests its lines, and
   // one exchange in Refine gives every part every line's outcome (the same bits as one process).
   // Global solver: a line the nesting corrects factorises its last tangent then (block LDLᵀ, as the
-  // condensed solver's; Evaluate only assembles the lines' tangents), the seabed refresh is not
-  // applied inside the nesting (a refreshed line tangent would change the global matrix, and with it
-  // the CHOLMOD factor the next whole-system correction uses), and that factor stays the last
-  // tangent's (modified Newton): the hull's rows change only through T_iᵀ ΔR_i, as above.
+  // condensed solver's; Evaluate only assembles the lines' tangents), with the seabed blocks that
+  // Evaluate's refresh put into the global factor added to it (so the line solves with its rows of
+  // the global matrix); no refresh is applied inside the nesting (it would change the CHOLMOD factor
+  // the next whole-system correction uses), and that factor stays as Evaluate left it (modified
+  // Newton): the hull's rows change only through T_iᵀ ΔR_i, as above.
   int line_iterations = 2;
 };
 
