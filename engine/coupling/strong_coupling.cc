@@ -920,8 +920,12 @@ void StrongCoupling::Solve(double* rhs) {
   for (int i = 0; i < num_lines(); ++i) b += g_[i];
   const Vec6 dq = red_lu_.solve(b);
   Eigen::Map<Vec6>(rhs + hull_offset_) = dq;
-  runner_->ForEach(static_cast<int>(local_.size()), [&](int k) {
-    const int i = local_[k];
+  // The back sweeps in reverse line order: on one thread the lines swept last come first, their
+  // factors and rows still in the cache (the factors of the case study's 63 lines fill about the
+  // 1 MB L2 of this machine). Each line's sweep is its own, so the order changes no bits.
+  const int nl = static_cast<int>(local_.size());
+  runner_->ForEach(nl, [&](int k) {
+    const int i = local_[nl - 1 - k];
     Eigen::VectorXd& e = ext_[i];
     if (is_frame(i)) {
       const FrameLineSolver& F = *frames_[i];

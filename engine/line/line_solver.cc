@@ -242,8 +242,12 @@ bool LineSolver::Evaluate(const double* d, const double* v, const double* abar, 
   // line-step, 5 arrays of 3 nu doubles each: 37 M of the 3 s case-study copy's 53 M memcpy
   // instructions, and a further pass in Evaluate itself). Only plain copies moved, so the bits are
   // the same (tests/line_evaluate_inplace_test.cc). x_ and v_
-  // (positions(), velocities(): the last evaluated state) are brought up to date in AcceptStep, or
-  // here with top coupling, where StrongCoupling's iterations may read them between evaluations.
+  // (positions(), velocities(): the last evaluated state) are brought up to date in AcceptStep; with
+  // top coupling the end nodes here too (the top follows the hull in every iteration). Until session
+  // 27 the top-coupled Evaluate copied every node (2.9 % of a StC-condensed run, docs §41); nothing
+  // reads the inner nodes between evaluations (PrepareStep copies its d_last itself), and the arrays
+  // of the last evaluation still hold its state at AcceptStep (NewmarkSystem; StrongCoupling's
+  // nested corrections evaluate a line again after moving or restoring it), so the same bits.
   const double* const anchor = model_.anchor.data();
   static constexpr double kZero3[3] = {0.0, 0.0, 0.0};
   const bool top_node_free = top_free_;
@@ -263,8 +267,6 @@ bool LineSolver::Evaluate(const double* d, const double* v, const double* abar, 
   eval_d_ = d;
   eval_v_ = v;
   if (top_coupled_) {
-    std::memcpy(x_[1].data(), d, sizeof(double) * 3 * nu);
-    std::memcpy(v_[1].data(), v, sizeof(double) * 3 * nu);
     x_[0] = model_.anchor;
     v_[0].setZero();
     if (!top_node_free) {
@@ -455,8 +457,8 @@ void LineSolver::SymmetrizeTangent() {
 void LineSolver::AcceptStep() {
   const int nn = model_.num_nodes();
   // positions(), velocities(): the state of the last Evaluate, the accepted one (NewmarkSystem: its
-  // arrays are unchanged until AcceptStep). With top coupling Evaluate keeps them itself.
-  if (!top_coupled_ && eval_d_ != nullptr) {
+  // arrays are unchanged until AcceptStep).
+  if (eval_d_ != nullptr) {
     const int nu = num_unknown_nodes();
     std::memcpy(x_[1].data(), eval_d_, sizeof(double) * 3 * nu);
     std::memcpy(v_[1].data(), eval_v_, sizeof(double) * 3 * nu);

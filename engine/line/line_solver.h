@@ -173,7 +173,7 @@ class LineSolver final : public NewmarkSystem {
   double max_node_weight_ = 0.0;
 
   std::vector<Vec3> x_, v_, uf_, af_, g_, in_;
-  // The arrays of the last Evaluate (d, v), copied into x_, v_ by AcceptStep (without top coupling).
+  // The arrays of the last Evaluate (d, v), copied into x_, v_ by AcceptStep.
   const double* eval_d_ = nullptr;
   const double* eval_v_ = nullptr;
   // The arrays AcceptStep last copied into x_, v_ when they were integrator_'s own d_, v_ (else null):
