@@ -192,6 +192,43 @@ TEST(StcCondensedSolveTest, SweepsMatchThePreviousKernelBitForBit) {
   EXPECT_EQ(systems, 8 * 4 * 3);  // every system factorised (block dominant): none skipped
 }
 
+// The paired sweeps (two factorisations interleaved, StrongCoupling::Solve) give each one's single
+// split sweep's bits, for every pair of lengths (equal, either longer, one block).
+TEST(StcCondensedSolveTest, PairedSweepsGiveEachSweepsBits) {
+  std::mt19937 rng(20261215);
+  const std::vector<int> lengths = {1, 2, 3, 5, 17, 98};
+  int pairs = 0;
+  for (int n : lengths)
+    for (int m : lengths) {
+      const BlockTridiagonalMatrix<3> a = RandomSpd(n, rng, 1e3), c = RandomSpd(m, rng, 1.0);
+      BlockTridiagonalLdlt<3> fa, fc;
+      ASSERT_TRUE(fa.Factorize(a) && fc.Factorize(c)) << n << " " << m;
+      const DenseVec ba = RandomVec(3 * n, rng, 1e3), bc = RandomVec(3 * m, rng, 1.0);
+      // Singles.
+      std::vector<double> ia(ba.data(), ba.data() + 3 * (n - 1)), ic(bc.data(), bc.data() + 3 * (m - 1));
+      double ta[3] = {ba[3 * n - 3], ba[3 * n - 2], ba[3 * n - 1]}, tc[3] = {bc[3 * m - 3], bc[3 * m - 2], bc[3 * m - 1]};
+      fa.ForwardSubstitute(ia.data(), ta);
+      fc.ForwardSubstitute(ic.data(), tc);
+      // Paired.
+      std::vector<double> pa(ba.data(), ba.data() + 3 * (n - 1)), pc(bc.data(), bc.data() + 3 * (m - 1));
+      double qa[3] = {ba[3 * n - 3], ba[3 * n - 2], ba[3 * n - 1]}, qc[3] = {bc[3 * m - 3], bc[3 * m - 2], bc[3 * m - 1]};
+      BlockTridiagonalLdlt<3>::ForwardSubstitutePair(fa, pa.data(), qa, fc, pc.data(), qc);
+      EXPECT_EQ(DifferingBits(ia.data(), pa.data(), 3 * (n - 1)), 0) << n << " " << m;
+      EXPECT_EQ(DifferingBits(ic.data(), pc.data(), 3 * (m - 1)), 0) << n << " " << m;
+      EXPECT_EQ(DifferingBits(ta, qa, 3), 0) << n << " " << m;
+      EXPECT_EQ(DifferingBits(tc, qc, 3), 0) << n << " " << m;
+      // Back from given tops.
+      const double xa[3] = {0.3, -1.2, 2.5}, xc[3] = {-4.0, 0.7, 1.1};
+      fa.BackSubstituteFromLast(ia.data(), xa);
+      fc.BackSubstituteFromLast(ic.data(), xc);
+      BlockTridiagonalLdlt<3>::BackSubstituteFromLastPair(fa, pa.data(), xa, fc, pc.data(), xc);
+      EXPECT_EQ(DifferingBits(ia.data(), pa.data(), 3 * (n - 1)), 0) << n << " " << m;
+      EXPECT_EQ(DifferingBits(ic.data(), pc.data(), 3 * (m - 1)), 0) << n << " " << m;
+      ++pairs;
+    }
+  EXPECT_EQ(pairs, 36);
+}
+
 // (3-vectors are drawn as the head or tail of a longer one: GCC 12 flags Eigen's packet loads on a
 // heap vector of 3 doubles with a false -Warray-bounds.)
 

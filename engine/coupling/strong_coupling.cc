@@ -874,8 +874,11 @@ void StrongCoupling::Solve(double* rhs) {
   // g = -K_fI K_II⁻¹ b_I, and the hull equation gains Tᵀ g (see the header).
   // With connection elements the top block is the top node's own right-hand side, and after the
   // sweep it holds y_i: the hull gains k T_iᵀ P_i y_i.
-  runner_->ForEach(static_cast<int>(local_.size()), [&](int k) {
-    const int i = local_[k];
+  // A truss line with the constraint and the symmetric tangent: its rows swept in place (below).
+  auto in_place = [&](int i) {
+    return !is_frame(i) && !lines_[i]->top_free() && lines_[i]->tangent_mode() != LineSolver::TangentMode::kLu;
+  };
+  auto forward = [&](int i) {
     Eigen::VectorXd& e = ext_[i];
     if (is_frame(i)) {
       const FrameLineSolver& F = *frames_[i];
@@ -891,7 +894,7 @@ void StrongCoupling::Solve(double* rhs) {
     }
     LineSolver& L = *lines_[i];
     const int n = L.num_dofs();
-    if (!L.top_free() && L.tangent_mode() != LineSolver::TangentMode::kLu) {
+    if (in_place(i)) {
       // The line's rows swept in place in rhs, the zero top block in a local (the split sweeps of
       // BlockTridiagonalLdlt<3>): the same operations on the same numbers as through ext_, without
       // its copy in and out (258 M of 15 s of the case study, docs §31). The back sweep below
@@ -911,6 +914,25 @@ void StrongCoupling::Solve(double* rhs) {
       g_[i] = k_w_[i] * (T_[i].transpose() * (P_[i] * e.tail<3>()));
     else
       g_[i] = T_[i].transpose() * e.tail<3>();
+  };
+  // Lines in pairs: two in-place sweeps interleaved (BlockTridiagonalLdlt<3>::ForwardSubstitutePair,
+  // the same bits as one after the other; a sweep is a latency-bound chain, two chains run in nearly
+  // the time of one).
+  const int nl = static_cast<int>(local_.size());
+  runner_->ForEach((nl + 1) / 2, [&](int k) {
+    const int i = local_[2 * k];
+    if (2 * k + 1 == nl) return forward(i);
+    const int j = local_[2 * k + 1];
+    if (!in_place(i) || !in_place(j)) {
+      forward(i);
+      forward(j);
+      return;
+    }
+    Vec3 ti = Vec3::Zero(), tj = Vec3::Zero();
+    BlockTridiagonalLdlt<3>::ForwardSubstitutePair(lines_[i]->ldlt(), rhs + offset_[i], ti.data(), lines_[j]->ldlt(),
+                                                   rhs + offset_[j], tj.data());
+    g_[i] = T_[i].transpose() * ti;
+    g_[j] = T_[j].transpose() * tj;
   });
   if (reduction_ != nullptr)
     Exchange(
@@ -920,12 +942,7 @@ void StrongCoupling::Solve(double* rhs) {
   for (int i = 0; i < num_lines(); ++i) b += g_[i];
   const Vec6 dq = red_lu_.solve(b);
   Eigen::Map<Vec6>(rhs + hull_offset_) = dq;
-  // The back sweeps in reverse line order: on one thread the lines swept last come first, their
-  // factors and rows still in the cache (the factors of the case study's 63 lines fill about the
-  // 1 MB L2 of this machine). Each line's sweep is its own, so the order changes no bits.
-  const int nl = static_cast<int>(local_.size());
-  runner_->ForEach(nl, [&](int k) {
-    const int i = local_[nl - 1 - k];
+  auto back = [&](int i) {
     Eigen::VectorXd& e = ext_[i];
     if (is_frame(i)) {
       const FrameLineSolver& F = *frames_[i];
@@ -940,7 +957,7 @@ void StrongCoupling::Solve(double* rhs) {
     }
     LineSolver& L = *lines_[i];
     const int n = L.num_dofs();
-    if (!L.top_free() && L.tangent_mode() != LineSolver::TangentMode::kLu) {  // in place, as above
+    if (in_place(i)) {  // in place, as above
       const Vec3 top = T_[i] * dq;
       L.ldlt().BackSubstituteFromLast(rhs + offset_[i], top.data());
       return;
@@ -954,6 +971,22 @@ void StrongCoupling::Solve(double* rhs) {
     else
       L.ldlt().BackSubstituteFromLast(e.data());
     Eigen::Map<Eigen::VectorXd>(rhs + offset_[i], n) = e.head(n);
+  };
+  // The back sweeps in pairs too, and in reverse line order: on one thread the lines swept last come
+  // first, their factors and rows still in the cache (the factors of the case study's 63 lines fill
+  // about the 1 MB L2 of this machine). Each line's sweep is its own: the order changes no bits.
+  runner_->ForEach((nl + 1) / 2, [&](int k) {
+    const int i = local_[nl - 1 - 2 * k];
+    if (2 * k + 1 == nl) return back(i);
+    const int j = local_[nl - 2 - 2 * k];
+    if (!in_place(i) || !in_place(j)) {
+      back(i);
+      back(j);
+      return;
+    }
+    const Vec3 ti = T_[i] * dq, tj = T_[j] * dq;
+    BlockTridiagonalLdlt<3>::BackSubstituteFromLastPair(lines_[i]->ldlt(), rhs + offset_[i], ti.data(),
+                                                        lines_[j]->ldlt(), rhs + offset_[j], tj.data());
   });
   timings_.solve += Seconds(t0, Clock::now()) - (timings_.exchange - exchange0);
 }

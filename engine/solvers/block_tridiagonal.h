@@ -525,25 +525,13 @@ class BlockTridiagonalLdlt {
     static_assert(B == 3, "the split sweep is written for B = 3");
     if (n_ == 1) return;  // g = b_0
 #if defined(__SSE2__)
-    // The factors' pointer and n_ in locals, the last block peeled: the stores through __m128d
-    // (a may_alias type) otherwise make the compiler reload both every block (30 instructions a
-    // block; 38 with the reloads, against the scalar loop's 37, docs §31).
-    const Block* const lf = l_.data();
+    // The factors' pointer and n_ in locals (ForwardLane), the last block peeled: the stores through
+    // __m128d (a may_alias type) otherwise make the compiler reload both every block (30
+    // instructions a block; 38 with the reloads, against the scalar loop's 37, docs §31).
+    ForwardLane a{l_.data(), _mm_loadu_pd(interior), interior[2]};
     const int n = n_;
-    __m128d y01 = _mm_loadu_pd(interior);
-    double y2 = interior[2];
-    auto step = [&](const double* l, double* bn) {  // column-major: L_i(r,c) = l[r + 3c]
-      const __m128d y0v = _mm_unpacklo_pd(y01, y01), y1v = _mm_unpackhi_pd(y01, y01), y2v = _mm_set1_pd(y2);
-      const __m128d p0 = _mm_mul_pd(_mm_loadu_pd(l), y0v);
-      const __m128d p12 = _mm_add_pd(_mm_mul_pd(_mm_loadu_pd(l + 3), y1v), _mm_mul_pd(_mm_loadu_pd(l + 6), y2v));
-      const double q2 = l[5] * _mm_cvtsd_f64(y1v) + l[8] * y2;
-      const double n2 = (bn[2] - l[2] * _mm_cvtsd_f64(y0v)) - q2;
-      y01 = _mm_sub_pd(_mm_sub_pd(_mm_loadu_pd(bn), p0), p12);
-      _mm_storeu_pd(bn, y01);
-      y2 = bn[2] = n2;
-    };
-    for (int i = 0; i + 2 < n; ++i) step(lf[i].data(), interior + 3 * (i + 1));
-    step(lf[n - 2].data(), last);
+    for (int i = 0; i + 2 < n; ++i) a.Step(i, interior + 3 * (i + 1));
+    a.Step(n - 2, last);
 #else
     double y0 = interior[0], y1 = interior[1], y2 = interior[2];
     for (int i = 0; i + 1 < n_; ++i) {
@@ -592,28 +580,8 @@ class BlockTridiagonalLdlt {
   void BackSubstituteFromLast(double* interior, const double* last) const {
     static_assert(B == 3, "the split sweep is written for B = 3");
 #if defined(__SSE2__)
-    const Block* const df = d_inv_.data();  // in locals, as in the forward sweep
-    const Block* const tf = lt_.data();
-    __m128d x01 = _mm_loadu_pd(last);
-    double x2 = last[2];
-    for (int i = n_ - 2; i >= 0; --i) {
-      const double* d = df[i].data();  // column-major: D^{-1}(r,c) = d[r + 3c]
-      const double* t = tf[i].data();  // column-major: L_i^T(r,c) = t[r + 3c] = L_i(c,r)
-      double* bi = interior + 3 * i;
-      const __m128d ya = _mm_loadu_pd(bi);
-      const double y2 = bi[2];
-      const __m128d y0v = _mm_unpacklo_pd(ya, ya), y1v = _mm_unpackhi_pd(ya, ya), y2v = _mm_set1_pd(y2);
-      const __m128d z01 = _mm_add_pd(_mm_add_pd(_mm_mul_pd(_mm_loadu_pd(d), y0v), _mm_mul_pd(_mm_loadu_pd(d + 3), y1v)),
-                                     _mm_mul_pd(_mm_loadu_pd(d + 6), y2v));
-      const double z2 = d[2] * _mm_cvtsd_f64(y0v) + d[5] * _mm_cvtsd_f64(y1v) + d[8] * y2;
-      const __m128d x0v = _mm_unpacklo_pd(x01, x01), x1v = _mm_unpackhi_pd(x01, x01), x2v = _mm_set1_pd(x2);
-      const __m128d s01 = _mm_add_pd(_mm_add_pd(_mm_mul_pd(_mm_loadu_pd(t), x0v), _mm_mul_pd(_mm_loadu_pd(t + 3), x1v)),
-                                     _mm_mul_pd(_mm_loadu_pd(t + 6), x2v));
-      const double n2 = z2 - (t[2] * _mm_cvtsd_f64(x0v) + t[5] * _mm_cvtsd_f64(x1v) + t[8] * x2);
-      x01 = _mm_sub_pd(z01, s01);
-      _mm_storeu_pd(bi, x01);
-      x2 = bi[2] = n2;
-    }
+    BackLane a{d_inv_.data(), lt_.data(), interior, _mm_loadu_pd(last), last[2]};  // in locals, as forward
+    for (int i = n_ - 2; i >= 0; --i) a.Step(i);
 #else
     double x0 = last[0], x1 = last[1], x2 = last[2];
     for (int i = n_ - 2; i >= 0; --i) {
@@ -634,8 +602,107 @@ class BlockTridiagonalLdlt {
 #endif
   }
 
+  // Two factorisations' split sweeps at once, block by block in one loop (B = 3): a sweep is one
+  // chain of dependent 3×3 products, latency-bound (≈ 11 cycles a block here), and two independent
+  // chains interleaved run in nearly the time of one. Each factorisation's own operations are those
+  // of ForwardSubstitute(interior, last) / BackSubstituteFromLast(interior, last) in their order, so
+  // the same bits (tests/stc_condensed_solve_test.cc); the sweeps may have different lengths.
+  static void ForwardSubstitutePair(const BlockTridiagonalLdlt& p, double* p_interior, double* p_last,
+                                    const BlockTridiagonalLdlt& q, double* q_interior, double* q_last) {
+    static_assert(B == 3, "the paired sweeps are written for B = 3");
+#if defined(__SSE2__)
+    if (p.n_ == 1 || q.n_ == 1) {
+      p.ForwardSubstitute(p_interior, p_last);
+      q.ForwardSubstitute(q_interior, q_last);
+      return;
+    }
+    ForwardLane a{p.l_.data(), _mm_loadu_pd(p_interior), p_interior[2]};
+    ForwardLane b{q.l_.data(), _mm_loadu_pd(q_interior), q_interior[2]};
+    const int na = p.n_ - 2, nb = q.n_ - 2;  // interior steps of each
+    const int both = na < nb ? na : nb;
+    int i = 0;
+    for (; i < both; ++i) {
+      a.Step(i, p_interior + 3 * (i + 1));
+      b.Step(i, q_interior + 3 * (i + 1));
+    }
+    for (int k = i; k < na; ++k) a.Step(k, p_interior + 3 * (k + 1));
+    for (int k = i; k < nb; ++k) b.Step(k, q_interior + 3 * (k + 1));
+    a.Step(na, p_last);
+    b.Step(nb, q_last);
+#else
+    p.ForwardSubstitute(p_interior, p_last);
+    q.ForwardSubstitute(q_interior, q_last);
+#endif
+  }
+
+  static void BackSubstituteFromLastPair(const BlockTridiagonalLdlt& p, double* p_interior, const double* p_last,
+                                         const BlockTridiagonalLdlt& q, double* q_interior, const double* q_last) {
+    static_assert(B == 3, "the paired sweeps are written for B = 3");
+#if defined(__SSE2__)
+    BackLane a{p.d_inv_.data(), p.lt_.data(), p_interior, _mm_loadu_pd(p_last), p_last[2]};
+    BackLane b{q.d_inv_.data(), q.lt_.data(), q_interior, _mm_loadu_pd(q_last), q_last[2]};
+    int ia = p.n_ - 2, ib = q.n_ - 2;  // each from its last interior block down
+    for (; ia >= 0 && ib >= 0; --ia, --ib) {
+      a.Step(ia);
+      b.Step(ib);
+    }
+    for (; ia >= 0; --ia) a.Step(ia);
+    for (; ib >= 0; --ib) b.Step(ib);
+#else
+    p.BackSubstituteFromLast(p_interior, p_last);
+    q.BackSubstituteFromLast(q_interior, q_last);
+#endif
+  }
+
   int size() const { return n_; }
   int failed_block() const { return failed_block_; }
+
+#if defined(__SSE2__)
+  // One factorisation's split sweep, its state in registers (B = 3; ForwardSubstitute and
+  // BackSubstituteFromLast say the form and why the bits are the scalar loop's). The single and the
+  // paired sweeps run these steps.
+  struct ForwardLane {
+    const Block* lf;  // L_i, column-major: L_i(r,c) = l[r + 3c]
+    __m128d y01;
+    double y2;
+    [[gnu::always_inline]] void Step(int i, double* bn) {
+      const double* l = lf[i].data();
+      const __m128d y0v = _mm_unpacklo_pd(y01, y01), y1v = _mm_unpackhi_pd(y01, y01), y2v = _mm_set1_pd(y2);
+      const __m128d p0 = _mm_mul_pd(_mm_loadu_pd(l), y0v);
+      const __m128d p12 = _mm_add_pd(_mm_mul_pd(_mm_loadu_pd(l + 3), y1v), _mm_mul_pd(_mm_loadu_pd(l + 6), y2v));
+      const double q2 = l[5] * _mm_cvtsd_f64(y1v) + l[8] * y2;
+      const double n2 = (bn[2] - l[2] * _mm_cvtsd_f64(y0v)) - q2;
+      y01 = _mm_sub_pd(_mm_sub_pd(_mm_loadu_pd(bn), p0), p12);
+      _mm_storeu_pd(bn, y01);
+      y2 = bn[2] = n2;
+    }
+  };
+  struct BackLane {
+    const Block* df;  // D_i^{-1}, column-major: D^{-1}(r,c) = d[r + 3c]
+    const Block* tf;  // L_i^T, column-major: L_i^T(r,c) = t[r + 3c] = L_i(c,r)
+    double* interior;
+    __m128d x01;
+    double x2;
+    [[gnu::always_inline]] void Step(int i) {
+      const double* d = df[i].data();
+      const double* t = tf[i].data();
+      double* bi = interior + 3 * i;
+      const __m128d ya = _mm_loadu_pd(bi);
+      const double y2 = bi[2];
+      const __m128d y0v = _mm_unpacklo_pd(ya, ya), y1v = _mm_unpackhi_pd(ya, ya), y2v = _mm_set1_pd(y2);
+      const __m128d z01 = _mm_add_pd(_mm_add_pd(_mm_mul_pd(_mm_loadu_pd(d), y0v), _mm_mul_pd(_mm_loadu_pd(d + 3), y1v)),
+                                     _mm_mul_pd(_mm_loadu_pd(d + 6), y2v));
+      const double z2 = d[2] * _mm_cvtsd_f64(y0v) + d[5] * _mm_cvtsd_f64(y1v) + d[8] * y2;
+      const __m128d x0v = _mm_unpacklo_pd(x01, x01), x1v = _mm_unpackhi_pd(x01, x01), x2v = _mm_set1_pd(x2);
+      const __m128d s01 = _mm_add_pd(_mm_add_pd(_mm_mul_pd(_mm_loadu_pd(t), x0v), _mm_mul_pd(_mm_loadu_pd(t + 3), x1v)),
+                                     _mm_mul_pd(_mm_loadu_pd(t + 6), x2v));
+      const double n2 = z2 - (t[2] * _mm_cvtsd_f64(x0v) + t[5] * _mm_cvtsd_f64(x1v) + t[8] * x2);
+      x01 = _mm_sub_pd(z01, s01);
+      _mm_storeu_pd(bi, x01);
+      x2 = bi[2] = n2;
+    }
+  };
+#endif
 
  private:
   BlockTridiagonalParams params_;
