@@ -391,7 +391,9 @@ bool StrongCoupling::Evaluate(const double* d, const double* v, const double* ab
   h_.Set(q, v + hull_offset_, abar + hull_offset_);
   const bool condensed = options_.solver == StcSolver::kCondensed;
   // StcOptions::seabed_tangent_refresh: lines whose seabed tangent went stale get a fresh one in an
-  // evaluation without a tangent (after the first tangent; condensed solver only).
+  // evaluation without a tangent (after the first tangent); with the global solver their stale nodes'
+  // blocks go into its factor after the lines' phase (UpdateGlobalSeabedBlocks). Should the phase
+  // fail, the blocks collected are not applied, and the step's retry starts from a whole tangent.
   const bool refresh_on = (condensed && options_.seabed_tangent_refresh > 0.0) || global_refresh_;
   if (w != nullptr) {
     w_last_ = *w;
