@@ -173,8 +173,9 @@ struct CouplingSpec {
   bool hull_jacobian_per_step = true;
   // StC with per_step: the Jacobian is refreshed every this many steps (1 = every step).
   int hull_jacobian_interval_steps = 10;
-  // StC condensed: refresh a line's tangent in a Newton iteration that reuses the factorisation when
-  // its seabed contact tangent changed by more than this fraction of a node's inertia term (0 = off;
+  // StC: refresh a line's tangent (condensed), or the stale nodes' blocks in the global LDLᵀ factor
+  // (global), in a Newton iteration that reuses the factorisation when its seabed contact tangent
+  // changed by more than this fraction of a node's inertia term (0 = off;
   // StcOptions::seabed_tangent_refresh).
   double seabed_tangent_refresh = 0.1;
   // StC (condensed or global): at most this many Newton corrections of a line on its own per
