@@ -100,14 +100,14 @@ struct Counts {
   int seabed_nodes = 0;  // nodes below the seabed in the checked state
 };
 
-Counts CheckLine(int ne, Layout layout, VectorIsa isa) {
+// ne 6 m chain elements from an anchor just below the seabed at -100 m.
+LineModel SeabedChain(const char* name, int ne, double friction) {
   LineModel model;
-  model.name = "inplace";
+  model.name = name;
   model.anchor = Vec3(-300.0, 0.0, -100.05);  // below the seabed at -100
   model.seabed.enabled = true;
-  model.seabed.friction_coefficient = 0.5;  // the friction terms too
-  const double L0 = 6.0;
-  for (int e = 0; e < ne; ++e) model.elements.push_back(Chain(L0));
+  model.seabed.friction_coefficient = friction;
+  for (int e = 0; e < ne; ++e) model.elements.push_back(Chain(6.0));
   double s = 0.0;
   model.s0_m.push_back(0.0);
   for (const ElementProps& p : model.elements) model.s0_m.push_back(s += p.L0);
@@ -120,6 +120,11 @@ Counts CheckLine(int ne, Layout layout, VectorIsa isa) {
     }
   }
   model.node_segment.assign(ne + 1, 0);
+  return model;
+}
+
+Counts CheckLine(int ne, Layout layout, VectorIsa isa) {
+  const LineModel model = SeabedChain("inplace", ne, 0.5);  // the friction terms too
   std::mt19937 rng(11 + ne);
   // Along the seabed, every node within ±0.3 m of it (about half of them in contact, the top too).
   std::vector<Vec3> x(ne + 1);
@@ -273,6 +278,77 @@ TEST(LineEvaluateInPlace, EveryBlockPathGivesTheCopyingAssemblysBits) {
   SetVectorIsa(saved);
   EXPECT_GT(cases, 0);
   EXPECT_GT(seabed, 2 * cases) << "the seabed terms should be exercised";
+}
+
+// EvaluateWithSeabedNormals (StrongCoupling's friction-free seabed test hands a line the normal
+// forces it formed) against Evaluate's residual: every double of force, inertia, the tensions and
+// top_g()/top_inertia() the same, for the three layouts and line lengths through every block path,
+// nodes on both sides of a friction-free seabed (some pushed up, some rising too fast to be: f_n <= 0,
+// given as +0.0). The forces are EvaluateSeabedNode's own from G_z = 0: f_n = -G_z (+0.0 for none).
+// Given one wrong by an ulp, the forces differ (the check can fail).
+int CheckSeabedNormals(int ne, Layout layout, bool spoil, int* pushed) {
+  const LineModel model = SeabedChain("normals", ne, 0.0);
+  std::mt19937 rng(29 + ne);
+  std::vector<Vec3> x(ne + 1);
+  for (int j = 0; j <= ne; ++j)
+    x[j] = model.anchor + Vec3(1.005 * model.s0_m[j], 0.0, 0.05) + (j == 0 ? Vec3::Zero() : Random(rng, 0.3));
+  TestFluid fluid;
+  MovingTop top(x.back(), Random(rng, 1.0), Random(rng, 0.5));
+  LineSolver solver(model, &fluid, &top, LoadSchedule{});
+  if (layout == Layout::kTopCoupled) solver.EnableTopCoupling(LineSolver::TangentMode::kLu);
+  if (layout == Layout::kTopSpring) solver.EnableTopSpring(LineSolver::TangentMode::kLu, 3.0e7);
+  solver.SetPositions(x);
+  const double t = 2.0;
+  solver.PrepareStep(t, solver.FreeDofs(x).data(), solver.FreeDofs(std::vector<Vec3>(ne + 1, Vec3::Zero())).data());
+  if (layout == Layout::kTopCoupled) solver.SetTopKinematics(x.back(), Vec3(0.1, 0.0, -0.2), Vec3::Zero());
+  if (layout == Layout::kTopSpring) solver.SetTopKinematics(x.back() + Vec3(0.02, -0.01, 0.03), Vec3::Zero(), Vec3::Zero());
+  const int n = solver.num_dofs(), nu = n / 3;
+  Eigen::VectorXd d(n), v(n), a(n);
+  for (int u = 0; u < nu; ++u) d.segment<3>(3 * u) = x[u + 1];
+  for (int i = 0; i < n; ++i) {
+    v(i) = Random(rng, 0.5)(0);  // v_z up to 0.5 m/s: some rising nodes' f_n <= 0
+    a(i) = Random(rng, 0.5)(1);
+  }
+  std::vector<double> fn(nu, std::nan(""));
+  for (int u = 0; u < nu; ++u) {
+    if (!(d(3 * u + 2) < model.seabed.z_m)) continue;
+    Vec3 g = Vec3::Zero();
+    EvaluateSeabedNode(model.seabed, model.node_contact_m2[u + 1], Vec3(d.segment<3>(3 * u)),
+                       Vec3(v.segment<3>(3 * u)), &g, nullptr, nullptr, solver.seabed_band_m(u + 1));
+    fn[u] = g(2) == 0.0 ? 0.0 : -g(2);
+    if (fn[u] > 0.0) ++*pushed;
+  }
+  if (spoil)
+    for (double& f : fn)
+      if (f > 0.0) {
+        f = std::nextafter(f, 0.0);
+        break;
+      }
+  Eigen::VectorXd in0(n), f0(n), in1(n), f1(n);
+  solver.Evaluate(d.data(), v.data(), a.data(), in0.data(), f0.data(), nullptr);
+  const std::vector<double> tension0 = solver.tensions();
+  const Vec3 tg0 = solver.top_g(), ti0 = solver.top_inertia();
+  // Another state first: nothing left over may show.
+  Eigen::VectorXd d2 = d, v2 = -v;
+  for (int i = 0; i < n; ++i) d2(i) += Random(rng, 0.2)(2);
+  solver.Evaluate(d2.data(), v2.data(), a.data(), in1.data(), f1.data(), nullptr);
+  solver.EvaluateWithSeabedNormals(d.data(), v.data(), a.data(), in1.data(), f1.data(), fn.data());
+  int k = Differing(f0.data(), f1.data(), n) + Differing(in0.data(), in1.data(), n);
+  for (int e = 0; e < ne; ++e) k += SameBits(solver.tensions()[e], tension0[e]) ? 0 : 1;
+  if (layout != Layout::kWeak) k += Differing(solver.top_g(), tg0) + Differing(solver.top_inertia(), ti0);
+  return k;
+}
+
+TEST(LineEvaluateInPlace, GivenSeabedNormalsGiveEvaluatesBits) {
+  int pushed = 0, cases = 0;
+  for (int ne : {2, 7, 8, 9, 16, 17, 21, 24, 25, 30})
+    for (Layout layout : {Layout::kWeak, Layout::kTopCoupled, Layout::kTopSpring}) {
+      EXPECT_EQ(CheckSeabedNormals(ne, layout, false, &pushed), 0) << "ne=" << ne << " " << Name(layout);
+      ++cases;
+    }
+  EXPECT_GT(pushed, 3 * cases) << "the seabed terms should be exercised";
+  int spoiled_pushed = 0;
+  EXPECT_GT(CheckSeabedNormals(30, Layout::kTopCoupled, true, &spoiled_pushed), 0) << "an ulp off should show";
 }
 
 // PrepareStep's copies of d_last, v_last into the node arrays are skipped when they are the state

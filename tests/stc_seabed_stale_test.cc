@@ -143,6 +143,57 @@ TEST(StcSeabedStale, SameVerdictAsThePlainForm) {
   EXPECT_GT(dipped, 1000);
 }
 
+// The friction-free form reads the blocks' zz entries alone (a friction-free store's blocks are zero
+// elsewhere: RandomLine's are EvaluateSeabedNode's, checked here).
+bool NormalsStale(const Line& L, std::vector<double>* fn) {
+  fn->assign(L.nu, std::nan(""));
+  std::vector<double> kzz(L.nu);
+  for (int u = 0; u < L.nu; ++u) {
+    Mat3 off = L.kt[u];
+    kzz[u] = off(2, 2);
+    off(2, 2) = 0.0;
+    EXPECT_TRUE(off.isZero(0.0)) << "u " << u;
+  }
+  return SeabedNormalsStale(L.sb, L.contact.data(), [&L](int j) { return L.band[j]; }, L.nu, L.d.data(), L.v.data(),
+                            L.w, L.eta, L.mass.data(), kzz.data(), L.nonzero.data(), L.end, fn->data());
+}
+
+// The friction-free form (SeabedNormalsStale) on the friction-free random lines: the plain form's
+// verdict, and, when not stale, at every node below the seabed the normal force whose subtraction
+// from G_z gives EvaluateSeabedNode's G_z bit for bit (G_z from an arbitrary value and from -0.0).
+TEST(StcSeabedStale, FrictionFreeFormSameVerdictAndNormalForces) {
+  Rng rng(20261215);
+  int stale = 0, fresh = 0, pushed = 0, unpushed = 0;
+  std::vector<double> fn;
+  for (int trial = 0; trial < 40000 && (stale < 3000 || fresh < 3000); ++trial) {
+    Line L = RandomLine(rng);
+    if (L.sb.friction_coefficient > 0.0) continue;
+    const bool ref = ReferenceStale(L);
+    ASSERT_EQ(NormalsStale(L, &fn), ref) << "trial " << trial << " nu " << L.nu << " end " << L.end;
+    (ref ? stale : fresh) += 1;
+    if (ref) continue;
+    for (int u = 0; u < L.nu; ++u) {
+      if (!(L.d[3 * u + 2] < L.sb.z_m)) continue;
+      const Vec3 x(L.d[3 * u], L.d[3 * u + 1], L.d[3 * u + 2]), v(L.v[3 * u], L.v[3 * u + 1], L.v[3 * u + 2]);
+      for (const double g0 : {rng.Uniform(-1e5, 1e5), -0.0}) {
+        Vec3 g(1.0, 2.0, g0);
+        EvaluateSeabedNode(L.sb, L.contact[u + 1], x, v, &g, nullptr, nullptr, L.band[u + 1]);
+        const double mine = g0 - fn[u];
+        ASSERT_EQ(std::signbit(mine), std::signbit(g(2))) << "trial " << trial << " u " << u;
+        ASSERT_EQ(mine, g(2)) << "trial " << trial << " u " << u;
+        ASSERT_EQ(g(0), 1.0);
+      }
+      (fn[u] > 0.0 ? pushed : unpushed) += 1;
+    }
+  }
+  std::printf("stale %d, not stale %d; nodes pushed up %d, below without force %d\n", stale, fresh, pushed,
+              unpushed);
+  EXPECT_GT(stale, 2000);
+  EXPECT_GT(fresh, 2000);
+  EXPECT_GT(pushed, 5000);
+  EXPECT_GT(unpushed, 100);  // rising nodes whose damping cancels the spring (f_n <= 0)
+}
+
 // A line with no stored block and every node suspended is never stale; one node dipping below,
 // at any position (inside a group of four or in the tail), makes it stale when its block exceeds
 // the limit and not when the limit is above it.
@@ -170,6 +221,12 @@ TEST(StcSeabedStale, OneDippingNodeAnywhere) {
       for (double& m : L.mass) m = 4e7;  // limit 0.1 × 4e7 = 4e6 > 3.3e6: not stale
       EXPECT_FALSE(FastStale(L)) << "nu " << nu << " dip " << dip;
       EXPECT_FALSE(ReferenceStale(L));
+      std::vector<double> fn;
+      EXPECT_FALSE(NormalsStale(L, &fn));
+      // f_n = kA p = 3e6 × 0.01 = 3e4 N at the dipping node (at rest, sharp law), in its operations.
+      if (dip >= 0) {
+        EXPECT_EQ(fn[dip], 3e6 * (L.sb.z_m - L.d[3 * dip + 2]));
+      }
     }
   }
 }

@@ -26,6 +26,7 @@
 
 #include "engine/core/types.h"
 #include "engine/line/line_model.h"
+#include "engine/line/seabed_law.h"
 #include "engine/line/truss_element.h"
 
 namespace fps::engine {
@@ -95,6 +96,60 @@ template <class Band>
                                                      const std::uint8_t* nonzero, int end) {
   return SeabedBlocksVisit(sb, contact, band, nu, d, v, w, eta, mass, kt, nonzero, end,
                            [](int, const Mat3&) { return true; });
+}
+
+// The verdict for a friction-free seabed (sb.friction_coefficient <= 0), the same as
+// SeabedBlocksStale's, and each node's normal force besides. There every block is zero but for its
+// zz entry (EvaluateSeabedNode: 0.0 + SeabedNormalTangentZZ where f_n > 0), so the stored blocks are
+// their zz entries kzz[u] (the rest of kt[u] is zero) and |K_u − kt[u]| is over the limit exactly
+// where |K_u,zz − kzz[u]| is. K_u,zz is formed here in EvaluateSeabedNode's operations (seabed_law.h),
+// without its call, its 3-vector g and its 3×3 K. When the result is false (not stale), fn[u] holds,
+// for every u below the seabed (d_z < z_b), the normal force EvaluateSeabedNode subtracts from that
+// node's G_z there (+0.0 where it adds none: p <= 0 or f_n <= 0; g − (+0.0) is g, bit for bit), for
+// LineSolver::EvaluateWithSeabedNormals. Why (session 28, docs/performance.md §43): the general form
+// took ~200 instructions a grounded node (EvaluateSeabedNode's call, its zeroed g and K, nine
+// differences) and the line's Evaluate then formed the same f_n again: 6.9 % of all instructions of a
+// 30 s StC-condensed case study.
+template <class Band>
+[[gnu::always_inline]] inline bool SeabedNormalsStale(const SeabedModel& sb, const double* contact, Band&& band, int nu,
+                                                      const double* d, const double* v, const TangentWeights& w,
+                                                      double eta, const double* mass, const double* kzz,
+                                                      const std::uint8_t* nonzero, int end, double* fn) {
+  if (!sb.enabled) return false;
+  const double z_b = sb.z_m;
+  const double eta_wm = eta * w.mass;
+  const double wx = w.force_x, wv = w.force_v;
+  // Node u, below the seabed: its f_n into fn[u]; stale when |K_zz − kzz[u]| is over the limit.
+  auto below_stale = [&](int u) __attribute__((always_inline)) {
+    const double penetration = z_b - d[3 * u + 2];
+    double k = 0.0, f = 0.0;
+    if (penetration > 0.0) {
+      const SeabedNormal law = SeabedNormalLaw(sb, contact[u + 1], penetration, v[3 * u + 2], band(u + 1));
+      if (law.fn > 0.0) {
+        f = law.fn;
+        k = 0.0 + SeabedNormalTangentZZ(law, wx, wv);
+      }
+    }
+    fn[u] = f;
+    return std::abs(k - kzz[u]) > eta_wm * mass[u];
+  };
+  for (int u = 0; u < end; ++u) {
+    if (d[3 * u + 2] < z_b) {
+      if (below_stale(u)) return true;
+    } else if (nonzero[u] && std::abs(kzz[u]) > eta_wm * mass[u]) {  // off the seabed now: K = 0
+      return true;
+    }
+  }
+  int u = end;
+  for (; u + 4 <= nu; u += 4) {
+    const double* const z = d + 3 * u + 2;
+    if (!((z[0] < z_b) | (z[3] < z_b) | (z[6] < z_b) | (z[9] < z_b))) continue;
+    for (int k = u; k < u + 4; ++k)
+      if (d[3 * k + 2] < z_b && below_stale(k)) return true;
+  }
+  for (; u < nu; ++u)
+    if (d[3 * u + 2] < z_b && below_stale(u)) return true;
+  return false;
 }
 
 }  // namespace fps::engine

@@ -110,6 +110,8 @@ StrongCoupling::StrongCoupling(std::vector<LineSolver*> lines, std::vector<Vec3>
   seabed_kt_.resize(n);
   seabed_kt_nonzero_.resize(n);
   seabed_kt_end_.assign(n, 0);
+  seabed_kzz_.resize(n);
+  seabed_fn_.resize(n);
   node_mass_.resize(n);
   refreshed_.assign(n, 0);
   line_factored_.assign(n, 0);
@@ -121,6 +123,8 @@ StrongCoupling::StrongCoupling(std::vector<LineSolver*> lines, std::vector<Vec3>
     const int nu = lines_[i]->num_dofs() / 3;
     seabed_kt_[i].assign(nu, Mat3::Zero());
     seabed_kt_nonzero_[i].assign(nu, 0);
+    seabed_kzz_[i].assign(nu, 0.0);
+    seabed_fn_[i].assign(nu, 0.0);
     node_mass_[i].assign(nu, 0.0);
     for (int u = 0; u < nu; ++u) {
       const int j = u + 1;
@@ -535,15 +539,20 @@ bool StrongCoupling::EvaluateTrussLine(int i, const double* d, const double* v, 
   LineSolver& L = *lines_[i];
   const int o = offset_[i];
   const TangentWeights* wl = w;
+  const double* seabed_fn = nullptr;  // the nodes' normal forces from the test, if it formed them
   if (w == nullptr && refresh_on && have_w_last_) {
     if (options_.solver == StcSolver::kGlobal) {
       CollectSeabedBlocks(i, d + o, v + o, w_last_);
     } else if (SeabedTangentStale(i, d + o, v + o, w_last_, false)) {
       wl = &w_last_;
       refreshed_[i] = 1;
+    } else if (L.model().seabed.enabled && L.model().seabed.friction_coefficient <= 0.0) {
+      seabed_fn = seabed_fn_[i].data();
     }
   }
-  const bool ok = L.Evaluate(d + o, v + o, abar + o, inertia + o, force + o, wl);
+  const bool ok = seabed_fn != nullptr
+                      ? L.EvaluateWithSeabedNormals(d + o, v + o, abar + o, inertia + o, force + o, seabed_fn)
+                      : L.Evaluate(d + o, v + o, abar + o, inertia + o, force + o, wl);
   if (wl != nullptr && ok) {
     line_factored_[i] = L.tangent_mode() != LineSolver::TangentMode::kSymmetricAssembleOnly;
     if (refresh_on) SeabedTangentStale(i, d + o, v + o, *wl, /*store=*/true);
@@ -785,24 +794,46 @@ bool StrongCoupling::SeabedTangentStale(int i, const double* d, const double* v,
   std::uint8_t* const nonzero = seabed_kt_nonzero_[i].data();
   const double* const contact = L.model().node_contact_m2.data();
   auto band = [&L](int j) { return L.seabed_band_m(j); };
-  if (!store)
+  const bool frictionless = sb.friction_coefficient <= 0.0;
+  if (!store) {
+    if (frictionless)
+      return SeabedNormalsStale(sb, contact, band, nu, d, v, w, options_.seabed_tangent_refresh, node_mass_[i].data(),
+                                seabed_kzz_[i].data(), nonzero, seabed_kt_end_[i], seabed_fn_[i].data());
     return SeabedBlocksStale(sb, contact, band, nu, d, v, w, options_.seabed_tangent_refresh, node_mass_[i].data(), kt,
                              nonzero, seabed_kt_end_[i]);
+  }
   int end = 0;  // 1 + the last node with a block (SeabedBlocksStale's precondition)
+  double* const kzz = seabed_kzz_[i].data();
   Vec3 g;
   Mat3 K;
   for (int u = 0; u < nu; ++u) {
     if (!(d[3 * u + 2] < sb.z_m)) {  // off the seabed: K = 0
       kt[u].setZero();
+      kzz[u] = 0.0;
       nonzero[u] = 0;
       continue;
     }
     const int j = u + 1;
+    if (frictionless) {  // EvaluateSeabedNode's K: zero but for 0.0 + its zz entry where f_n > 0
+      const double penetration = sb.z_m - d[3 * u + 2];
+      double k = 0.0;
+      if (penetration > 0.0) {
+        const SeabedNormal law = SeabedNormalLaw(sb, contact[j], penetration, v[3 * u + 2], band(j));
+        if (law.fn > 0.0) k = 0.0 + SeabedNormalTangentZZ(law, w.force_x, w.force_v);
+      }
+      kt[u].setZero();
+      kt[u](2, 2) = k;
+      kzz[u] = k;
+      nonzero[u] = k != 0.0;
+      if (nonzero[u]) end = u + 1;
+      continue;
+    }
     K.setZero();
     g.setZero();
     EvaluateSeabedNode(sb, contact[j], Eigen::Map<const Vec3>(d + 3 * u), Eigen::Map<const Vec3>(v + 3 * u), &g, &w,
                        &K, band(j));
     kt[u] = K;
+    kzz[u] = K(2, 2);
     nonzero[u] = !K.isZero(0.0);
     if (nonzero[u]) end = u + 1;
   }
@@ -833,6 +864,7 @@ void StrongCoupling::CollectSeabedBlocks(int i, const double* d, const double* v
                       dk.push_back(0.5 * (delta + delta.transpose()));
                       L.AddToTangentDiagonal(u, dk.back());
                       kt[u] = K;
+                      seabed_kzz_[i][u] = K(2, 2);
                       nonzero[u] = !K.isZero(0.0);
                       if (nonzero[u]) end = std::max(end, u + 1);
                       return false;

@@ -270,7 +270,8 @@ class StrongCoupling final : public NewmarkSystem {
                    const TangentWeights& w);
   // StcOptions::seabed_tangent_refresh: line i's seabed tangent blocks at its unknown nodes at (d, v)
   // (the line's own DOF arrays) with weights w, compared with seabed_kt_[i] (true: stale); with
-  // store, written there instead (after a tangent). No allocation.
+  // store, written there instead (after a tangent). No allocation. Without store, on a friction-free
+  // seabed, a false result leaves the nodes' normal forces in seabed_fn_[i] (SeabedNormalsStale).
   bool SeabedTangentStale(int i, const double* d, const double* v, const TangentWeights& w, bool store);
   // The global solver's form: every stale node of line i (the same test) has its block's change
   // recorded in seabed_dk_[i] (symmetric part, the global matrix's) and its stored block renewed.
@@ -342,6 +343,10 @@ class StrongCoupling final : public NewmarkSystem {
   std::vector<std::vector<Mat3>> seabed_kt_;
   std::vector<std::vector<std::uint8_t>> seabed_kt_nonzero_;  // seabed_kt_[i][u] != 0
   std::vector<int> seabed_kt_end_;  // per line: 1 + the last u with seabed_kt_nonzero_ (0: none)
+  // Friction-free seabed: per line, the zz entries of seabed_kt_ (its only nonzero ones there), and
+  // the normal forces of its nodes below the seabed from the last test that found it not stale
+  // (SeabedNormalsStale), for its EvaluateWithSeabedNormals.
+  std::vector<std::vector<double>> seabed_kzz_, seabed_fn_;
   std::vector<std::vector<double>> node_mass_;
   TangentWeights w_last_;
   bool have_w_last_ = false;

@@ -412,8 +412,18 @@ bool LineSolver::Evaluate(const double* d, const double* v, const double* abar, 
       if (w != nullptr && j >= 1 && j - 1 < nb) J_.diag[j - 1] += kt;
     };
     if (!(anchor[2] >= zb)) contact(0, anchor, kZero3, g_[0].data());
-    for (int j = 1; j <= nu; ++j)
-      if (!(d[3 * j - 1] >= zb)) contact(j, d + 3 * (j - 1), v + 3 * (j - 1), force + 3 * (j - 1));
+    if (seabed_fn_ != nullptr) {  // EvaluateWithSeabedNormals: f_n given for the nodes below z_b
+      for (int j = 1; j <= nu; ++j) {
+        const double z = d[3 * j - 1];
+        if (z < zb)
+          force[3 * j - 1] -= seabed_fn_[j - 1];
+        else if (!(z >= zb))  // NaN: as without
+          contact(j, d + 3 * (j - 1), v + 3 * (j - 1), force + 3 * (j - 1));
+      }
+    } else {
+      for (int j = 1; j <= nu; ++j)
+        if (!(d[3 * j - 1] >= zb)) contact(j, d + 3 * (j - 1), v + 3 * (j - 1), force + 3 * (j - 1));
+    }
     for (int j = nu + 1; j < nn; ++j)
       if (!(top_x_.z() >= zb)) contact(j, top_x_.data(), top_v_.data(), g_[j].data());
   }
@@ -443,6 +453,14 @@ bool LineSolver::Evaluate(const double* d, const double* v, const double* abar, 
     case TangentMode::kSymmetricAssembleOnly: SymmetrizeTangent(); return true;
   }
   return false;
+}
+
+bool LineSolver::EvaluateWithSeabedNormals(const double* d, const double* v, const double* abar, double* inertia,
+                                           double* force, const double* seabed_fn) {
+  seabed_fn_ = model_.seabed.friction_coefficient > 0.0 ? nullptr : seabed_fn;  // else: Evaluate's own
+  const bool ok = Evaluate(d, v, abar, inertia, force, nullptr);
+  seabed_fn_ = nullptr;
+  return ok;
 }
 
 void LineSolver::SymmetrizeTangent() {

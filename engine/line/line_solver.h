@@ -73,6 +73,13 @@ class LineSolver final : public NewmarkSystem {
   void PrepareStep(double t_new, const double* d_last, const double* v_last) override;
   bool Evaluate(const double* d, const double* v, const double* abar, double* inertia,
                 double* force, const TangentWeights* w) override;
+  // Evaluate's residual (w = nullptr) with the seabed normal force of every unknown node below the
+  // seabed given: seabed_fn[u] for node u + 1 wherever its z < z_b, exactly what EvaluateSeabedNode
+  // would subtract from its G_z there (SeabedNormalsStale, engine/coupling/stc_seabed_stale.h, forms
+  // them while it tests a line). Friction-free seabeds only (no tangential force is added). The same
+  // bits as Evaluate: the same subtraction, of +0.0 where EvaluateSeabedNode subtracts nothing.
+  bool EvaluateWithSeabedNormals(const double* d, const double* v, const double* abar, double* inertia,
+                                 double* force, const double* seabed_fn);
   void Solve(double* rhs) override {
     if (tangent_mode_ == TangentMode::kSymmetricLdlt)
       ldlt_.Solve(rhs);
@@ -186,6 +193,7 @@ class LineSolver final : public NewmarkSystem {
   std::array<double, 5 * 3 * (kTrussLanes + 1)> stage_{};
   std::vector<double> tension_;
   std::vector<double> seabed_band_m_;  // per node: touchdown smoothing band (SeabedModel)
+  const double* seabed_fn_ = nullptr;  // EvaluateWithSeabedNormals' f_n, during its Evaluate only
   Vec3 top_x_ = Vec3::Zero(), top_v_ = Vec3::Zero(), top_a_ = Vec3::Zero();
   Vec3 top_force_ = Vec3::Zero(), anchor_force_ = Vec3::Zero();
   double reference_force_ = 1.0;

@@ -5,6 +5,7 @@
 #include <cstdint>
 
 #include "engine/environment/airy_kernels.h"
+#include "engine/line/seabed_law.h"
 
 namespace fps::engine {
 namespace {
@@ -112,25 +113,15 @@ void EvaluateSeabedNode(const SeabedModel& sb, double contact_m2, const Vec3& x,
   //   f_n = kA phi(p) + cA psi(p) (-v_z),  s = p / band:
   //   s < 1:  phi = band s^2 (2 - s), phi' = s (4 - 3 s);  psi = s^2 (3 - 2 s), dpsi/dp = 6 s (1 - s) / band
   //   s >= 1: phi = p, phi' = 1, psi = 1, dpsi/dp = 0 (the sharp law k p - c v_z of MoorDyn).
-  const double kA = sb.stiffness_Pa_per_m * contact_m2;
-  const double cA = sb.damping_Pa_s_per_m * contact_m2;
-  double phi = penetration, dphi = 1.0, psi = 1.0, dpsi = 0.0;
-  if (penetration < band_m) {
-    const double s = penetration / band_m;
-    phi = band_m * s * s * (2.0 - s);
-    dphi = s * (4.0 - 3.0 * s);
-    psi = s * s * (3.0 - 2.0 * s);
-    dpsi = 6.0 * s * (1.0 - s) / band_m;
-  }
-  const double fn = kA * phi - cA * psi * v.z();
+  // The law itself: seabed_law.h (one formula, shared with StrongCoupling's seabed test).
+  const SeabedNormal law = SeabedNormalLaw(sb, contact_m2, penetration, v.z(), band_m);
+  const double fn = law.fn;
   if (fn <= 0.0) return;
   (*g)(2) -= fn;
   // G_z = -f_n with p = z_b - z:  dG_z/dz = d f_n/dp = kA phi' - cA psi' v_z,  dG_z/dv_z = cA psi.
-  const double dfn_dp = kA * dphi - cA * dpsi * v.z();
-  const double dfn_dvz = -cA * psi;
-  if (tangent != nullptr) {
-    (*tangent)(2, 2) += w->force_x * dfn_dp - w->force_v * dfn_dvz;
-  }
+  const double dfn_dp = law.dfn_dp;
+  const double dfn_dvz = law.dfn_dvz;
+  if (tangent != nullptr) (*tangent)(2, 2) += SeabedNormalTangentZZ(law, w->force_x, w->force_v);
   if (sb.friction_coefficient <= 0.0) return;
   // Regularised Coulomb: F_t = -mu fn phi(|v_t|) v_t/|v_t|, phi = tanh(|v_t|/v_reg).
   const double vx = v.x(), vy = v.y();
