@@ -6,6 +6,7 @@
 #include <Eigen/Dense>
 
 #include <algorithm>
+#include <bit>
 #include <atomic>
 #include <cmath>
 #include <cstdint>
@@ -598,6 +599,63 @@ TEST(InvertPivot3Test, RejectsSingularAndNonFiniteEvenWithoutConditioningTest) {
   EXPECT_FALSE(block_tridiagonal_detail::InvertPivot<3>(Eigen::Matrix3d::Identity(), kNan, inv));
   EXPECT_TRUE(block_tridiagonal_detail::InvertPivot<3>(Eigen::Matrix3d::Identity(), 1.0, inv));
   EXPECT_EQ(inv, Eigen::Matrix3d::Identity());
+}
+
+// FactorizeFrom(a', k) after a kept factorisation of a, where a' differs from a in its diagonal
+// blocks from k on (a seabed touchdown's change, symmetric, at one or several nodes) and in
+// lower[k-1] (the block of row k): the same bits as a fresh Factorize(a') in the solution, in the
+// last pivot and in a second solve; for every k, and repeatedly (each FactorizeFrom keeps its
+// pivots for the next). With a change before k it must differ (the check can fail), and without
+// kept pivots it refuses.
+TEST(BlockTridiagonalLdltFrom, SameBitsAsAFreshFactorisation) {
+  Random rng(20261215);
+  constexpr int n = 23;
+  const BlockTridiagonalMatrix<3> a0 = MakeSpd<3>(n, rng);
+  const DenseVec b = RandomRhs<3>(n, rng);
+  auto same = [](const DenseVec& x, const DenseVec& y) {
+    for (int i = 0; i < x.size(); ++i)
+      if (std::bit_cast<std::uint64_t>(x(i)) != std::bit_cast<std::uint64_t>(y(i))) return false;
+    return true;
+  };
+  BlockTridiagonalLdlt<3> kept;
+  kept.SetKeepPivots(true);
+  BlockTridiagonalMatrix<3> a = a0;
+  ASSERT_TRUE(kept.Factorize(a));
+  int checked = 0;
+  for (int round = 0; round < 3; ++round) {
+    for (int k = 0; k < n; ++k) {
+      Eigen::Matrix3d dk = Eigen::Matrix3d::Zero();
+      dk(2, 2) = rng.Uniform(0.0, 2.0);
+      a.diag[k] += dk;
+      if (k + 2 < n) a.diag[k + 2](2, 2) += 0.5 * dk(2, 2);  // a second node further on
+      if (k >= 1 && round == 2) {
+        a.lower[k - 1](0, 1) += 1e-3;
+        a.upper[k - 1] = a.lower[k - 1].transpose();
+      }
+      ASSERT_TRUE(kept.FactorizeFrom(a, k)) << "k " << k;
+      BlockTridiagonalLdlt<3> fresh;
+      ASSERT_TRUE(fresh.Factorize(a));
+      DenseVec x1 = b, x2 = b;
+      kept.Solve(x1.data());
+      fresh.Solve(x2.data());
+      EXPECT_TRUE(same(x1, x2)) << "round " << round << " k " << k;
+      EXPECT_EQ(kept.LastPivot(), fresh.LastPivot()) << "k " << k;
+      ++checked;
+    }
+  }
+  EXPECT_EQ(checked, 3 * n);
+  // A change before k is not seen: the factor is then not that of the matrix given.
+  a.diag[3](1, 1) += 0.5;
+  ASSERT_TRUE(kept.FactorizeFrom(a, 10));
+  BlockTridiagonalLdlt<3> fresh;
+  ASSERT_TRUE(fresh.Factorize(a));
+  DenseVec x1 = b, x2 = b;
+  kept.Solve(x1.data());
+  fresh.Solve(x2.data());
+  EXPECT_FALSE(same(x1, x2));
+  BlockTridiagonalLdlt<3> plain;
+  ASSERT_TRUE(plain.Factorize(a));
+  EXPECT_THROW(plain.FactorizeFrom(a, 5), std::exception);
 }
 
 }  // namespace

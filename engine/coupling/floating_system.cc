@@ -474,6 +474,7 @@ void FloatingSystem::StartDynamics() {
   opt.hull_jacobian_once_per_step = an.coupling.hull_jacobian_per_step;
   opt.hull_jacobian_interval_steps = an.coupling.hull_jacobian_interval_steps;
   opt.seabed_tangent_refresh = an.coupling.seabed_tangent_refresh;
+  opt.seabed_refresh_nodes = an.coupling.seabed_refresh_nodes;
   opt.line_iterations = an.coupling.line_iterations;
   for (const auto& l : scenario_.lines)
     if (l.dt_s > 0.0)

@@ -110,17 +110,22 @@ template <class Band>
 // took ~200 instructions a grounded node (EvaluateSeabedNode's call, its zeroed g and K, nine
 // differences) and the line's Evaluate then formed the same f_n again: 6.9 % of all instructions of a
 // 30 s StC-condensed case study.
-template <class Band>
-[[gnu::always_inline]] inline bool SeabedNormalsStale(const SeabedModel& sb, const double* contact, Band&& band, int nu,
+// SeabedNormalsVisit: every stale node u is handed to on_stale(u, K_zz now), which returns true to
+// stop; fn is complete when no call stops the scan. SeabedNormalsStale stops at the first.
+template <class Band, class OnStale>
+[[gnu::always_inline]] inline bool SeabedNormalsVisit(const SeabedModel& sb, const double* contact, Band&& band, int nu,
                                                       const double* d, const double* v, const TangentWeights& w,
                                                       double eta, const double* mass, const double* kzz,
-                                                      const std::uint8_t* nonzero, int end, double* fn) {
+                                                      const std::uint8_t* nonzero, int end, double* fn,
+                                                      OnStale&& on_stale) {
   if (!sb.enabled) return false;
   const double z_b = sb.z_m;
   const double eta_wm = eta * w.mass;
   const double wx = w.force_x, wv = w.force_v;
-  // Node u, below the seabed: its f_n into fn[u]; stale when |K_zz − kzz[u]| is over the limit.
-  auto below_stale = [&](int u) __attribute__((always_inline)) {
+  bool any = false;
+  // Node u, below the seabed: its f_n into fn[u]; stale when |K_zz − kzz[u]| is over the limit;
+  // true: stop.
+  auto below = [&](int u) __attribute__((always_inline)) {
     const double penetration = z_b - d[3 * u + 2];
     double k = 0.0, f = 0.0;
     if (penetration > 0.0) {
@@ -131,25 +136,38 @@ template <class Band>
       }
     }
     fn[u] = f;
-    return std::abs(k - kzz[u]) > eta_wm * mass[u];
+    if (!(std::abs(k - kzz[u]) > eta_wm * mass[u])) return false;
+    any = true;
+    return static_cast<bool>(on_stale(u, k));
   };
-  for (int u = 0; u < end; ++u) {
+  const int scan_end = end;  // on_stale may grow the caller's end: the scan's split stays
+  for (int u = 0; u < scan_end; ++u) {
     if (d[3 * u + 2] < z_b) {
-      if (below_stale(u)) return true;
+      if (below(u)) return true;
     } else if (nonzero[u] && std::abs(kzz[u]) > eta_wm * mass[u]) {  // off the seabed now: K = 0
-      return true;
+      any = true;
+      if (on_stale(u, 0.0)) return true;
     }
   }
-  int u = end;
+  int u = scan_end;
   for (; u + 4 <= nu; u += 4) {
     const double* const z = d + 3 * u + 2;
     if (!((z[0] < z_b) | (z[3] < z_b) | (z[6] < z_b) | (z[9] < z_b))) continue;
     for (int k = u; k < u + 4; ++k)
-      if (d[3 * k + 2] < z_b && below_stale(k)) return true;
+      if (d[3 * k + 2] < z_b && below(k)) return true;
   }
   for (; u < nu; ++u)
-    if (d[3 * u + 2] < z_b && below_stale(u)) return true;
-  return false;
+    if (d[3 * u + 2] < z_b && below(u)) return true;
+  return any;
+}
+
+template <class Band>
+[[gnu::always_inline]] inline bool SeabedNormalsStale(const SeabedModel& sb, const double* contact, Band&& band, int nu,
+                                                      const double* d, const double* v, const TangentWeights& w,
+                                                      double eta, const double* mass, const double* kzz,
+                                                      const std::uint8_t* nonzero, int end, double* fn) {
+  return SeabedNormalsVisit(sb, contact, band, nu, d, v, w, eta, mass, kzz, nonzero, end, fn,
+                            [](int, double) { return true; });
 }
 
 }  // namespace fps::engine

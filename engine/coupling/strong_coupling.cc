@@ -114,7 +114,13 @@ StrongCoupling::StrongCoupling(std::vector<LineSolver*> lines, std::vector<Vec3>
   seabed_fn_.resize(n);
   node_mass_.resize(n);
   refreshed_.assign(n, 0);
+  line_blocks_.assign(n, 0);
   line_factored_.assign(n, 0);
+  // The node-block refresh refactorises a line from its first stale node (the pivots kept for that).
+  if (options_.seabed_refresh_nodes && options_.seabed_tangent_refresh > 0.0 &&
+      mode == LineSolver::TangentMode::kSymmetricLdlt)
+    for (int i : local_)
+      if (!is_frame(i)) lines_[i]->SetKeepLdltPivots(true);
   for (int i : local_) {
     if (is_frame(i)) continue;
     // Unknown node u is line node j = u + 1; m_j = half the structural and normal added mass of
@@ -425,6 +431,7 @@ bool StrongCoupling::Evaluate(const double* d, const double* v, const double* ab
     }
     lines_[i]->SetTopKinematics(p.x, p.v, p.a);
     refreshed_[i] = 0;
+    line_blocks_[i] = 0;
     line_ok_[i] = EvaluateTrussLine(i, d, v, abar, inertia, force, w, refresh_on) ? 1 : 0;
   });
   timings_.line_evaluate += Seconds(t0, Clock::now());
@@ -463,7 +470,7 @@ bool StrongCoupling::Evaluate(const double* d, const double* v, const double* ab
           x[7] = ref_[i];
           if (blocks) {
             Mat6::Map(x + 8) = S_[i];
-            x[44] = refreshed_[i];
+            x[44] = refreshed_[i] ? 1.0 + line_blocks_[i] : 0.0;  // refreshed, and its node blocks
           }
         },
         [&](int i, const double* x) {
@@ -474,6 +481,7 @@ bool StrongCoupling::Evaluate(const double* d, const double* v, const double* ab
           if (blocks) {
             S_[i] = Eigen::Map<const Mat6>(x + 8);
             refreshed_[i] = x[44] != 0.0 ? 1 : 0;
+            line_blocks_[i] = refreshed_[i] ? static_cast<int>(x[44]) - 1 : 0;
           }
         });
   }
@@ -511,6 +519,7 @@ bool StrongCoupling::Evaluate(const double* d, const double* v, const double* ab
       if (!refreshed_[i]) continue;
       any = true;
       ++timings_.seabed_refreshes;
+      timings_.seabed_blocks += line_blocks_[i];
     }
     if (!any) return true;
     // Some lines' blocks S_i are new: the 6×6 hull matrix K_hh + Σ S_i again, with the hull block of
@@ -543,6 +552,20 @@ bool StrongCoupling::EvaluateTrussLine(int i, const double* d, const double* v, 
   if (w == nullptr && refresh_on && have_w_last_) {
     if (options_.solver == StcSolver::kGlobal) {
       CollectSeabedBlocks(i, d + o, v + o, w_last_);
+    } else if (options_.seabed_refresh_nodes && L.tangent_mode() == LineSolver::TangentMode::kSymmetricLdlt &&
+               line_factored_[i]) {
+      bool normals = false;
+      const int first = RefreshSeabedBlocks(i, d + o, v + o, &normals);
+      if (normals) seabed_fn = seabed_fn_[i].data();
+      if (first >= 0) {
+        refreshed_[i] = 1;
+        if (L.FactorizeAssembledTangentFrom(first)) {
+          CondenseLine(i);
+        } else {  // not positive definite: a whole tangent at the last weights instead
+          wl = &w_last_;
+          seabed_fn = nullptr;
+        }
+      }
     } else if (SeabedTangentStale(i, d + o, v + o, w_last_, false)) {
       wl = &w_last_;
       refreshed_[i] = 1;
@@ -558,22 +581,70 @@ bool StrongCoupling::EvaluateTrussLine(int i, const double* d, const double* v, 
     if (refresh_on) SeabedTangentStale(i, d + o, v + o, *wl, /*store=*/true);
     T_[i] = h_.PointJacobian(fairleads_[i]);
     k_w_[i] = wl->force_x * k_conn_[i];
-    if (options_.solver == StcSolver::kCondensed) {
-      const Mat3& S = L.tangent_mode() == LineSolver::TangentMode::kLu ? L.factorization().LastPivot()
-                                                                        : L.ldlt().LastPivot();
-      if (L.top_free()) {
-        // S here is the top node's pivot S_i + k I (see the header): k I − k² P = series springs.
-        P_[i] = S.inverse();
-        const double k = k_w_[i];
-        Mat3 C = k * Mat3::Identity() - (k * k) * P_[i];
-        if (options_.symmetric) C = (0.5 * (C + C.transpose())).eval();  // round-off only
-        S_[i] = T_[i].transpose() * C * T_[i];
-      } else {
-        S_[i] = T_[i].transpose() * S * T_[i];
-      }
-    }
+    if (options_.solver == StcSolver::kCondensed) CondenseLine(i);
   }
   return ok;
+}
+
+void StrongCoupling::CondenseLine(int i) {
+  const LineSolver& L = *lines_[i];
+  const Mat3& S = L.tangent_mode() == LineSolver::TangentMode::kLu ? L.factorization().LastPivot()
+                                                                    : L.ldlt().LastPivot();
+  if (L.top_free()) {
+    // S here is the top node's pivot S_i + k I (see the header): k I − k² P = series springs.
+    P_[i] = S.inverse();
+    const double k = k_w_[i];
+    Mat3 C = k * Mat3::Identity() - (k * k) * P_[i];
+    if (options_.symmetric) C = (0.5 * (C + C.transpose())).eval();  // round-off only
+    S_[i] = T_[i].transpose() * C * T_[i];
+  } else {
+    S_[i] = T_[i].transpose() * S * T_[i];
+  }
+}
+
+int StrongCoupling::RefreshSeabedBlocks(int i, const double* d, const double* v, bool* normals) {
+  LineSolver& L = *lines_[i];
+  const SeabedModel& sb = L.model().seabed;
+  *normals = false;
+  if (!sb.enabled) return -1;
+  Mat3* const kt = seabed_kt_[i].data();
+  double* const kzz = seabed_kzz_[i].data();
+  std::uint8_t* const nonzero = seabed_kt_nonzero_[i].data();
+  const double* const contact = L.model().node_contact_m2.data();
+  auto band = [&L](int j) { return L.seabed_band_m(j); };
+  const int nu = static_cast<int>(seabed_kt_[i].size());
+  const double eta = options_.seabed_tangent_refresh;
+  int end = seabed_kt_end_[i], first = -1;
+  // Node u's block becomes K (its stored block too); the scan reads kt[u] / kzz[u] only when it
+  // judges node u, and the store's precondition (zero from end on) holds with end grown.
+  auto renew = [&](int u, const Mat3& K) {
+    const Mat3 delta = K - kt[u];
+    L.AddToTangentDiagonal(u, 0.5 * (delta + delta.transpose()));
+    kt[u] = K;
+    kzz[u] = K(2, 2);
+    nonzero[u] = !K.isZero(0.0);
+    if (nonzero[u]) end = std::max(end, u + 1);
+    if (first < 0) first = u;
+    ++line_blocks_[i];
+  };
+  if (sb.friction_coefficient <= 0.0) {
+    *normals = true;
+    SeabedNormalsVisit(sb, contact, band, nu, d, v, w_last_, eta, node_mass_[i].data(), kzz, nonzero,
+                       seabed_kt_end_[i], seabed_fn_[i].data(), [&](int u, double k) {
+                         Mat3 K = Mat3::Zero();
+                         K(2, 2) = k;
+                         renew(u, K);
+                         return false;
+                       });
+  } else {
+    SeabedBlocksVisit(sb, contact, band, nu, d, v, w_last_, eta, node_mass_[i].data(), kt, nonzero, seabed_kt_end_[i],
+                      [&](int u, const Mat3& K) {
+                        renew(u, K);
+                        return false;
+                      });
+  }
+  seabed_kt_end_[i] = end;
+  return first;
 }
 
 StrongCoupling::NestedLine StrongCoupling::RefineLine(int i, const NewmarkIterate& it, double tolerance_N,
@@ -636,6 +707,7 @@ StrongCoupling::NestedLine StrongCoupling::RefineLine(int i, const NewmarkIterat
     line_factored_[i] = 1;
   }
   refreshed_[i] = 0;
+  line_blocks_[i] = 0;
   const bool lu = L.tangent_mode() == LineSolver::TangentMode::kLu;
   for (int k = 0; k < options_.line_iterations; ++k) {
     // δx_I = K_II⁻¹ (−r_I): the condensed factorisation's forward sweep with a zero top block, then its
@@ -722,7 +794,7 @@ RefineStatus StrongCoupling::Refine(const NewmarkIterate& it) {
           const NestedLine& nl = nested_[i];
           x[0] = nl.ok ? nl.corrections : -1.0;
           x[1] = nl.undone ? 1.0 : 0.0;
-          x[2] = refreshed_[i] ? 1.0 : 0.0;
+          x[2] = refreshed_[i] ? 1.0 + line_blocks_[i] : 0.0;  // refreshed, and its node blocks
           Vec3::Map(x + 3) = nest_in_[i];
           Vec3::Map(x + 6) = nest_g_[i];
           x[9] = nest_ref_[i];
@@ -735,6 +807,7 @@ RefineStatus StrongCoupling::Refine(const NewmarkIterate& it) {
           nl.undone = x[1] != 0.0;
           if (nl.corrections == 0) return;
           refreshed_[i] = x[2] != 0.0 ? 1 : 0;
+          line_blocks_[i] = refreshed_[i] ? static_cast<int>(x[2]) - 1 : 0;
           nest_in_[i] = Eigen::Map<const Vec3>(x + 3);
           nest_g_[i] = Eigen::Map<const Vec3>(x + 6);
           nest_ref_[i] = x[9];
@@ -763,6 +836,7 @@ RefineStatus StrongCoupling::Refine(const NewmarkIterate& it) {
     if (refreshed_[i]) {
       refactor = true;
       ++timings_.seabed_refreshes;
+      timings_.seabed_blocks += line_blocks_[i];
     }
   }
   if (any) {

@@ -136,6 +136,17 @@ struct StcOptions {
   // factorisation; the rest of the matrix stays the last tangent's. A refused update (the modified
   // matrix not positive definite) gives a full tangent at the weights of the last one.
   double seabed_tangent_refresh = 0.1;
+  // Condensed solver with the symmetric tangent (kSymmetricLdlt lines): what a stale line gets.
+  // true: only its stale nodes' blocks change — sym(K_sb(now)) − sym(K_sb(factorised)) added to the
+  // line's assembled tangent (the rest stays the last tangent's, as for the global solver) — and its
+  // LDLᵀ is redone from the first of them (BlockTridiagonalLdlt::FactorizeFrom); the line's
+  // evaluation stays a residual. false: a whole new tangent of the line at the last weights (also
+  // what a nonsymmetric tangent, or a failed refactorisation, gets). Both are Newton matrices of the
+  // same residual. docs/performance.md §43: true took 6.3 % fewer instructions over 30 s of the case
+  // study, but its runs end further from the root (the lines' old element tangents contract more
+  // slowly than the convergence test's estimate assumes; with the nested line iterations a top
+  // tension 296 N from a tightly converged run, against 17 N for false), so false is the default.
+  bool seabed_refresh_nodes = false;
   // Nested line iterations (either solver; truss lines with the constraint connection; 0 = off): at
   // most this many Newton corrections of a line on its own per whole-system iteration
   // (NewmarkSystem::Refine). When the system's iterate failed the convergence test while
@@ -169,8 +180,9 @@ struct StcTimings {
   long evaluations = 0, tangents = 0, solves = 0;
   long hull_jacobians = 0;  // central-difference hull Jacobians computed (12 hull evaluations each)
   long hull_loads_reused = 0;  // Evaluate's hull loads taken from the memo (same state, same step)
-  long seabed_refreshes = 0;   // line tangents refreshed by StcOptions::seabed_tangent_refresh (condensed)
-  long seabed_blocks = 0;      // global solver: node blocks rank-updated into its factor by the same test
+  long seabed_refreshes = 0;   // lines refreshed by StcOptions::seabed_tangent_refresh (condensed)
+  long seabed_blocks = 0;      // node blocks changed by the same test: the global solver's rank updates
+                               // of its factor, the condensed solver's (seabed_refresh_nodes) in lines
   long seabed_block_fallbacks = 0;  // global: updates refused (not positive definite), a full tangent instead
   double exchange = 0.0;    // in StcReduction::GatherLines (lines over processes; waiting included)
   long exchanges = 0;
@@ -283,6 +295,12 @@ class StrongCoupling final : public NewmarkSystem {
   // and after a tangent its T_i, k_w_, S_i. False if the line's factorisation failed.
   bool EvaluateTrussLine(int i, const double* d, const double* v, const double* abar, double* inertia,
                          double* force, const TangentWeights* w, bool refresh_on);
+  // S_i (and P_i) from line i's factorisation's last pivot, with its T_i and k_w_ (condensed solver).
+  void CondenseLine(int i);
+  // StcOptions::seabed_refresh_nodes: every stale node's block change added to line i's assembled
+  // tangent and its stored block renewed (on a friction-free seabed also seabed_fn_[i] filled:
+  // *normals = true). Returns the first stale node (-1: none).
+  int RefreshSeabedBlocks(int i, const double* d, const double* v, bool* normals);
   // StcOptions::line_iterations: line i's own corrections within Refine (see there).
   struct NestedLine {
     int corrections = 0;     // 0: the line passed (or cannot be nested) and is unchanged
@@ -351,6 +369,7 @@ class StrongCoupling final : public NewmarkSystem {
   TangentWeights w_last_;
   bool have_w_last_ = false;
   std::vector<char> refreshed_;
+  std::vector<int> line_blocks_;  // per line: node blocks its last refresh changed (seabed_refresh_nodes)
   // Global solver: per line, the stale nodes of the last Evaluate and their blocks' changes; all of
   // them in line order for CholmodSolver::UpdateBlocks.
   std::vector<std::vector<int>> seabed_du_;

@@ -32,6 +32,7 @@ const std::vector<std::pair<std::string, FactorKind>> kFactors = {{"llt", Factor
 const std::vector<std::pair<std::string, ConnectionKind>> kConnections = {
     {"constraint", ConnectionKind::kConstraint}, {"stiff_element", ConnectionKind::kStiffElement}};
 const std::vector<std::pair<std::string, bool>> kHullJacobian = {{"per_step", true}, {"per_iteration", false}};
+const std::vector<std::pair<std::string, bool>> kSeabedRefreshScopes = {{"nodes", true}, {"line", false}};
 const std::vector<std::string> kDofNames = {"surge", "sway", "heave", "roll", "pitch", "yaw"};
 const std::vector<std::pair<std::string, HydrostaticsModel>> kHydrostaticsModels = {
     {"linear", HydrostaticsModel::kLinear},
@@ -735,6 +736,7 @@ void LoadCouplingSection(ProblemSink& sink, const YAML::Node& node, CouplingSpec
   m.ReadInt("hull_jacobian_interval_steps", c.hull_jacobian_interval_steps, Need::kOptional,
             Range::AtLeast(1, ">= 1"));
   m.ReadDouble("seabed_tangent_refresh", c.seabed_tangent_refresh, Need::kOptional, Range::NonNegative());
+  m.ReadChoice("seabed_refresh", c.seabed_refresh_nodes, kSeabedRefreshScopes);
   m.ReadInt("line_iterations", c.line_iterations, Need::kOptional, Range::AtLeast(0, ">= 0"));
   m.Finish();
   if (c.pipelined && c.kind != CouplingKind::kWkc)
@@ -901,6 +903,7 @@ void WriteCouplingYaml(std::ostream& o, const CouplingSpec& c) {
   o << "    hull_jacobian: " << (c.hull_jacobian_per_step ? "per_step" : "per_iteration") << "\n";
   o << "    hull_jacobian_interval_steps: " << c.hull_jacobian_interval_steps << "\n";
   o << "    seabed_tangent_refresh: " << Num(c.seabed_tangent_refresh) << "\n";
+  o << "    seabed_refresh: " << (c.seabed_refresh_nodes ? "nodes" : "line") << "\n";
   o << "    line_iterations: " << c.line_iterations << "\n";
 }
 

@@ -143,6 +143,12 @@ class LineSolver final : public NewmarkSystem {
   // need K_II⁻¹ of only the few lines they correct). The same bits as kSymmetricLdlt's own call
   // (Evaluate without weights leaves the tangent alone). False if a pivot fails; no allocation.
   bool FactorizeAssembledTangent() { return ldlt_.Factorize(J_); }
+  // kSymmetricLdlt: after FactorizeAssembledTangent or Evaluate's own factorisation succeeded with
+  // SetKeepLdltPivots(true), the assembled tangent changed only in its block rows from `block` on
+  // (AddToTangentDiagonal): refactorised from there (BlockTridiagonalLdlt::FactorizeFrom, the same
+  // bits as FactorizeAssembledTangent).
+  bool FactorizeAssembledTangentFrom(int block) { return ldlt_.FactorizeFrom(J_, block); }
+  void SetKeepLdltPivots(bool keep) { ldlt_.SetKeepPivots(keep); }
   // Adds dK (symmetric) to the assembled tangent's diagonal block b, unknown node b: StrongCoupling's
   // global seabed refresh keeps the line's tangent equal to its rows of the global factor. No
   // factorisation is updated (FactorizeAssembledTangent).

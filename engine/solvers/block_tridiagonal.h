@@ -456,20 +456,8 @@ class BlockTridiagonalLdlt {
     failed_block_ = -1;
 
     if constexpr (B == 3) {
-      Block pivot = a.diag[0];  // a local, as in BlockTridiagonalLu::Factorize
-      for (int i = 0; i + 1 < n; ++i) {
-        if (!block_tridiagonal_detail::LdltStep3(pivot, a.lower[i], a.diag[i + 1], params_.min_pivot_rcond,
-                                                 d_inv_[i], l_[i], pivot)) {
-          last_pivot_ = pivot;
-          failed_block_ = i;
-          return false;
-        }
-        // L_i^T, for the back sweep's row pairs (BackSubstituteFromLast): 9 copies per block here
-        // against ~3 loads saved per block in each of the ~8.5 back sweeps per factorisation of the
-        // case study (150 444 sweeps, 17 791 factorisations in 15 s, docs/performance.md §31).
-        lt_[i] = l_[i].transpose();
-      }
-      last_pivot_ = pivot;
+      if (keep_pivots_) pivot_.resize(n);
+      return Eliminate3(a, 0, a.diag[0]);
     } else {
       last_pivot_ = a.diag[0];
       for (int i = 0; i + 1 < n; ++i) {
@@ -491,6 +479,25 @@ class BlockTridiagonalLdlt {
       return false;
     }
     return true;
+  }
+
+  // B = 3. Keeps each step's pivot D_i (the Schur-complemented diagonal block i) from the next
+  // Factorize on, for FactorizeFrom: 9 stores a block (off by default).
+  void SetKeepPivots(bool keep) { keep_pivots_ = keep; }
+  // B = 3. The factorisation of `a`, given that the last Factorize or FactorizeFrom succeeded, with
+  // SetKeepPivots(true), for a matrix of the same size that differs from that one only in rows
+  // k .. n-1 (diag[k..], lower[k-1..], upper ignored): the steps before k - 1 are kept (their operands
+  // are unchanged) and elimination restarts at step k - 1 from its kept pivot. The same bits
+  // as Factorize(a), for a fraction (n - k + 1) / n of its work. A seabed touchdown changes the
+  // diagonal blocks of its nodes (StrongCoupling's node-block seabed refresh, docs/performance.md §43).
+  bool FactorizeFrom(const BlockTridiagonalMatrix<B>& a, int k) {
+    static_assert(B == 3, "FactorizeFrom is written for B = 3");
+    FPS_DEMAND(keep_pivots_ && a.size() == n_ && static_cast<int>(pivot_.size()) == n_ && failed_block_ < 0,
+               "FactorizeFrom needs a kept factorisation of the same size (n=" << a.size() << ", had " << n_ << ")");
+    FPS_DEMAND(k >= 0 && k < n_, "k=" << k << " n=" << n_);
+    if (k <= 1) return Eliminate3(a, 0, a.diag[0]);
+    const Block pivot = pivot_[k - 1];
+    return Eliminate3(a, k - 1, pivot);
   }
 
   void Solve(double* b) const {
@@ -711,7 +718,35 @@ class BlockTridiagonalLdlt {
   std::vector<Block> d_inv_;  // D_i^{-1}, i in [0, n)
   std::vector<Block> l_;      // L_i = lower[i] D_i^{-1}
   std::vector<Block> lt_;     // B = 3: L_i^T (the back sweep's operand, see BackSubstituteFromLast)
+  bool keep_pivots_ = false;
+  std::vector<Block> pivot_;  // B = 3 with keep_pivots_: D_i, the pivot entering step i
   Block last_pivot_ = Block::Zero();
+
+  // B = 3: the elimination steps start .. n-2 from `pivot` (D_start), then the last pivot's inverse.
+  bool Eliminate3(const BlockTridiagonalMatrix<B>& a, int start, Block pivot) {
+    const int n = n_;
+    failed_block_ = -1;
+    for (int i = start; i + 1 < n; ++i) {
+      if (keep_pivots_) pivot_[i] = pivot;
+      if (!block_tridiagonal_detail::LdltStep3(pivot, a.lower[i], a.diag[i + 1], params_.min_pivot_rcond, d_inv_[i],
+                                               l_[i], pivot)) {
+        last_pivot_ = pivot;
+        failed_block_ = i;
+        return false;
+      }
+      // L_i^T, for the back sweep's row pairs (BackSubstituteFromLast): 9 copies per block here
+      // against ~3 loads saved per block in each of the ~8.5 back sweeps per factorisation of the
+      // case study (150 444 sweeps, 17 791 factorisations in 15 s, docs/performance.md §31).
+      lt_[i] = l_[i].transpose();
+    }
+    last_pivot_ = pivot;
+    if (keep_pivots_) pivot_[n - 1] = pivot;
+    if (!block_tridiagonal_detail::InvertPivot<B>(last_pivot_, params_.min_pivot_rcond, d_inv_[n - 1])) {
+      failed_block_ = n - 1;
+      return false;
+    }
+    return true;
+  }
 };
 
 }  // namespace fps::engine
