@@ -110,6 +110,24 @@ template <class Band>
 // took ~200 instructions a grounded node (EvaluateSeabedNode's call, its zeroed g and K, nine
 // differences) and the line's Evaluate then formed the same f_n again: 6.9 % of all instructions of a
 // 30 s StC-condensed case study.
+// A node's friction-free seabed terms at height z, vertical velocity vz: returns its block's zz
+// entry as EvaluateSeabedNode forms it (0.0 + SeabedNormalTangentZZ where f_n > 0, else 0.0) and
+// sets *fn to the normal force it subtracts from G_z (+0.0 where none).
+[[gnu::always_inline]] inline double SeabedNodeZZ(const SeabedModel& sb, double contact_m2, double z, double vz,
+                                                  double band_m, double wx, double wv, double* fn) {
+  const double penetration = sb.z_m - z;
+  double k = 0.0, f = 0.0;
+  if (penetration > 0.0) {
+    const SeabedNormal law = SeabedNormalLaw(sb, contact_m2, penetration, vz, band_m);
+    if (law.fn > 0.0) {
+      f = law.fn;
+      k = 0.0 + SeabedNormalTangentZZ(law, wx, wv);
+    }
+  }
+  *fn = f;
+  return k;
+}
+
 // SeabedNormalsVisit: every stale node u is handed to on_stale(u, K_zz now), which returns true to
 // stop; fn is complete when no call stops the scan. SeabedNormalsStale stops at the first.
 template <class Band, class OnStale>
@@ -126,16 +144,7 @@ template <class Band, class OnStale>
   // Node u, below the seabed: its f_n into fn[u]; stale when |K_zz − kzz[u]| is over the limit;
   // true: stop.
   auto below = [&](int u) __attribute__((always_inline)) {
-    const double penetration = z_b - d[3 * u + 2];
-    double k = 0.0, f = 0.0;
-    if (penetration > 0.0) {
-      const SeabedNormal law = SeabedNormalLaw(sb, contact[u + 1], penetration, v[3 * u + 2], band(u + 1));
-      if (law.fn > 0.0) {
-        f = law.fn;
-        k = 0.0 + SeabedNormalTangentZZ(law, wx, wv);
-      }
-    }
-    fn[u] = f;
+    const double k = SeabedNodeZZ(sb, contact[u + 1], d[3 * u + 2], v[3 * u + 2], band(u + 1), wx, wv, fn + u);
     if (!(std::abs(k - kzz[u]) > eta_wm * mass[u])) return false;
     any = true;
     return static_cast<bool>(on_stale(u, k));

@@ -888,13 +888,10 @@ bool StrongCoupling::SeabedTangentStale(int i, const double* d, const double* v,
       continue;
     }
     const int j = u + 1;
-    if (frictionless) {  // EvaluateSeabedNode's K: zero but for 0.0 + its zz entry where f_n > 0
-      const double penetration = sb.z_m - d[3 * u + 2];
-      double k = 0.0;
-      if (penetration > 0.0) {
-        const SeabedNormal law = SeabedNormalLaw(sb, contact[j], penetration, v[3 * u + 2], band(j));
-        if (law.fn > 0.0) k = 0.0 + SeabedNormalTangentZZ(law, w.force_x, w.force_v);
-      }
+    if (frictionless) {  // EvaluateSeabedNode's K: zero but for its zz entry
+      double fn_unused;
+      const double k =
+          SeabedNodeZZ(sb, contact[j], d[3 * u + 2], v[3 * u + 2], band(j), w.force_x, w.force_v, &fn_unused);
       kt[u].setZero();
       kt[u](2, 2) = k;
       kzz[u] = k;
