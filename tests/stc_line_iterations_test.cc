@@ -51,6 +51,8 @@ struct Series {
   // the nesting along with the hull's rows).
   double reaction_mismatch = 0.0;
   double max_axial_stiffness_N_m = 0.0;  // max EA/L0 over the lines' elements
+  double max_reference_force_N = 0.0;    // max over the steps of the residual test's reference force
+  int max_line_nodes = 0;                // unknown nodes of the longest line
 };
 
 Series March(const Scenario& sc, ParallelRunner* runner, int steps) {
@@ -63,10 +65,8 @@ Series March(const Scenario& sc, ParallelRunner* runner, int steps) {
     EXPECT_TRUE(rep.ok) << "step " << n;
     if (!rep.ok) break;
     r.iterations += rep.newton_iterations;
-    const RigidBodyState& s = sys.hull_state();
-    for (int k = 0; k < 3; ++k) r.state.push_back(s.position[k]);
-    for (int k = 0; k < 3; ++k) r.state.push_back(s.euler[k]);
-    for (int i = 0; i < sys.num_lines(); ++i) r.state.push_back(sys.line(i).top_force().norm());
+    r.max_reference_force_N = std::max(r.max_reference_force_N, sys.strong()->ReferenceForce());
+    test::AppendPoseAndTopTensions(sys, &r.state);
     Vec3 sum = Vec3::Zero();
     double scale = 0.0;
     for (int i = 0; i < sys.num_lines(); ++i) sum += sys.line(i).top_force(), scale += sys.line(i).top_force().norm();
@@ -76,9 +76,11 @@ Series March(const Scenario& sc, ParallelRunner* runner, int steps) {
   r.nested_lines = t.nested_lines;
   r.nested_corrections = t.nested_corrections;
   r.evaluations = t.evaluations;
-  for (int i = 0; i < sys.num_lines(); ++i)
+  for (int i = 0; i < sys.num_lines(); ++i) {
+    r.max_line_nodes = std::max(r.max_line_nodes, sys.line(i).num_dofs() / 3);
     for (const ElementProps& e : sys.line(i).model().elements)
       r.max_axial_stiffness_N_m = std::max(r.max_axial_stiffness_N_m, e.EA / e.L0);
+  }
   return r;
 }
 
@@ -87,22 +89,30 @@ constexpr int kSteps = 300;  // 15 s: the ramp and 10 s of waves
 // Same root, fewer whole-system iterations. Each run's state is within the Newton tolerance (1e-6 m
 // on the estimated error) of the step's root, so the CG and the Euler angles [rad] of the two runs
 // agree to 10× that (the bound of the other Newton-matrix options, tests/coupling_options_test.cc and
-// tests/stc_seabed_refresh_test.cc), the top tensions to the force that 10× that tolerance stretches
-// the stiffest element by (max EA/L0 × 1e-5 m): differences at the Newton tolerance's level, not the
-// physics'.
+// tests/stc_seabed_refresh_test.cc). The top tensions agree to the sum of what the two tests admit:
+// the force that 10× the displacement tolerance stretches the stiffest element by (max EA/L0 ×
+// 1e-5 m), and, for each of the two runs, the line's nodal residuals the residual test leaves, each
+// up to residual_tolerance × the reference force, which the top's reaction balances (n nodes × that:
+// 31 × 3.25 N here). The second term is the one that acts with the default node-block seabed refresh,
+// whose old element tangents end their iterations just below the residual tolerance
+// (tests/stc_root_distance_test.cc: its distance from a tight run shrinks with the residual
+// tolerance, docs/performance.md §44). Differences at the Newton tolerances' level, not the physics'.
 TEST(StcLineIterations, SameSolutionInFewerSystemIterations) {
   SerialRunner serial;
   const Series off = March(NestCase(0), &serial, kSteps);
   const Series on = March(NestCase(2), &serial, kSteps);
   ASSERT_EQ(off.state.size(), on.state.size());
   const auto [pos, ten, ten_max] = test::MaxPoseTensionDifference(off.state, on.state, kSteps);
+  constexpr double kSameRoot_m = 1e-5;  // 10× the displacement tolerance (see above)
+  const double residual_N =  // one node's residual the residual test admits
+      NestCase(0).analysis.newton.residual_tolerance * std::max(off.max_reference_force_N, on.max_reference_force_N);
+  const double same_tension_N =
+      off.max_axial_stiffness_N_m * kSameRoot_m + 2.0 * off.max_line_nodes * residual_N;  // (see above)
   std::printf("line iterations off vs on, %d steps: system iterations %ld vs %ld, system evaluations %ld vs %ld; "
               "%ld line refinements (%ld line corrections); max CG/angle difference "
               "%.3e, max top-tension difference %.3e N (bound %.3e N) of %.3e N\n",
               kSteps, off.iterations, on.iterations, off.evaluations, on.evaluations, on.nested_lines,
-              on.nested_corrections, pos, ten, off.max_axial_stiffness_N_m * 1e-5, ten_max);
-  constexpr double kSameRoot_m = 1e-5;  // 10× the displacement tolerance (see above)
-  const double same_tension_N = off.max_axial_stiffness_N_m * kSameRoot_m;  // (see above)
+              on.nested_corrections, pos, ten, same_tension_N, ten_max);
   // The same four forces summed in another grouping: round-off only (a few ulps of the sum); a
   // nested line whose reaction change the hull's rows missed would leave that change here.
   constexpr double kSameReactions = 1e-13;

@@ -1,7 +1,7 @@
 // Strong coupling's seabed refresh of a reused factorisation (StcOptions::seabed_tangent_refresh,
 // engine/coupling/strong_coupling.h): a line whose seabed contact tangent went stale has its stale
 // nodes' blocks renewed in its tangent and its factorisation redone from the first of them
-// (seabed_refresh_nodes) or gets a whole fresh tangent (the default), in an iteration that would
+// (seabed_refresh_nodes, the default) or gets a whole fresh tangent, in an iteration that would
 // otherwise solve with an old factorisation; the global solver updates those blocks in its own
 // factor. Only the Newton matrix changes, so the refreshed run converges to the same solution as the
 // run without it, within the Newton tolerance, in fewer iterations; it is deterministic over thread
@@ -61,10 +61,7 @@ Series March(const Scenario& sc, ParallelRunner* runner, int steps) {
     if (!rep.ok) break;
     r.iterations += rep.newton_iterations;
     r.cuts += rep.result.cuts;
-    const RigidBodyState& s = sys.hull_state();
-    for (int k = 0; k < 3; ++k) r.state.push_back(s.position[k]);
-    for (int k = 0; k < 3; ++k) r.state.push_back(s.euler[k]);
-    for (int i = 0; i < sys.num_lines(); ++i) r.state.push_back(sys.line(i).top_force().norm());
+    test::AppendPoseAndTopTensions(sys, &r.state);
   }
   r.refreshes = sys.strong()->timings().seabed_refreshes;
   r.blocks = sys.strong()->timings().seabed_blocks;

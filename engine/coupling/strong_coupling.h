@@ -142,11 +142,13 @@ struct StcOptions {
   // LDLᵀ is redone from the first of them (BlockTridiagonalLdlt::FactorizeFrom); the line's
   // evaluation stays a residual. false: a whole new tangent of the line at the last weights (also
   // what a nonsymmetric tangent, or a failed refactorisation, gets). Both are Newton matrices of the
-  // same residual. docs/performance.md §43: true took 6.3 % fewer instructions over 30 s of the case
-  // study, but its runs end further from the root (the lines' old element tangents contract more
-  // slowly than the convergence test's estimate assumes; with the nested line iterations a top
-  // tension 296 N from a tightly converged run, against 17 N for false), so false is the default.
-  bool seabed_refresh_nodes = false;
+  // same residual. true is the default (since session 29): 6.3 % fewer instructions over 30 s of the
+  // case study (docs/performance.md §43), 6-9 % less time in the full run. Its lines' old element
+  // tangents converge linearly, so their iterations end just below the residual tolerance, where a
+  // whole tangent's end far below it: at the case study's 1e-4 a four-chain top tension 296 N (of
+  // 414 kN) from a tightly converged run against 17 N, a distance set by the residual tolerance that
+  // shrinks with it (0.7 N against 0.08 N at 1e-6; tests/stc_root_distance_test.cc, §44).
+  bool seabed_refresh_nodes = true;
   // Nested line iterations (either solver; truss lines with the constraint connection; 0 = off): at
   // most this many Newton corrections of a line on its own per whole-system iteration
   // (NewmarkSystem::Refine). When the system's iterate failed the convergence test while

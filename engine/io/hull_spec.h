@@ -179,9 +179,9 @@ struct CouplingSpec {
   // StcOptions::seabed_tangent_refresh).
   double seabed_tangent_refresh = 0.1;
   // StC condensed with the symmetric tangent: the refresh changes only the stale nodes' blocks of the
-  // line's tangent and refactorises it from the first of them (true, `seabed_refresh: nodes`), or
-  // gives the line a whole new tangent (false, `line`, the default). StcOptions::seabed_refresh_nodes.
-  bool seabed_refresh_nodes = false;
+  // line's tangent and refactorises it from the first of them (true, `seabed_refresh: nodes`, the
+  // default), or gives the line a whole new tangent (false, `line`). StcOptions::seabed_refresh_nodes.
+  bool seabed_refresh_nodes = true;
   // StC (condensed or global): at most this many Newton corrections of a line on its own per
   // whole-system iteration (0 = off; StcOptions::line_iterations).
   int line_iterations = 2;

@@ -58,6 +58,15 @@ engine::Scenario MooredSemisubScenario(engine::CouplingKind coupling, double dt_
 // at the same fairleads and azimuths: no seabed contact, so line responses are smooth in time.
 void UseSuspendedChains(engine::Scenario* sc);
 
+// One step's record for test::MaxPoseTensionDifference (tests/support/compare.h): the CG position [m]
+// and Euler angles [rad], then every line's top tension [N], appended to state.
+inline void AppendPoseAndTopTensions(engine::FloatingSystem& sys, std::vector<double>* state) {
+  const engine::RigidBodyState& s = sys.hull_state();
+  for (int k = 0; k < 3; ++k) state->push_back(s.position[k]);
+  for (int k = 0; k < 3; ++k) state->push_back(s.euler[k]);
+  for (int i = 0; i < sys.num_lines(); ++i) state->push_back(sys.line(i).top_force().norm());
+}
+
 // The pieces FloatingSystem owns, built the same way from the same scenario, for tests that drive
 // WeakCoupling or StrongCoupling directly (per-line substeps, connection elements). The lines start
 // at the positions of `solved` (a FloatingSystem of the same scenario after SolveStatics, not
