@@ -22,6 +22,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/coupling/floating_system.h"
 #include "engine/coupling/line_analysis.h"
 #include "engine/environment/airy_kernels.h"
 #include "engine/line/line_builder.h"
@@ -29,6 +30,7 @@
 #include "engine/line/top_motion.h"
 #include "engine/line/truss_element.h"
 #include "tests/support/line_cases.h"
+#include "tests/support/moored_hull_case.h"
 
 namespace fps::engine {
 namespace {
@@ -417,6 +419,44 @@ TEST(LineEvaluateInPlace, PrepareStepWithoutCopiesGivesTheCopyingBitsThroughStep
   EXPECT_EQ(differing, 0);
   EXPECT_GT(cut_steps, 5) << "the run should retry steps after cuts";
   std::printf("200 steps, %d with cuts, %d doubles differing\n", cut_steps, differing);
+}
+
+// The same inside strong coupling (LineSolver::AcceptStepKeepingState): StrongCoupling's lines skip
+// PrepareStep's copies because NewmarkIntegrator leaves the converged arrays unchanged until the next
+// step passes them back, also through a failed step and its retries. The four-chain semisub in a
+// 4 m, 14 s swell (waves: the fluid at a node depends on its position), condensed StC with the nested
+// line iterations, Newton capped at 2 iterations so that some steps are cut; against the same system
+// whose lines copy always. Every double of the hull's state and of every line's positions,
+// velocities and top force after every step must be the same.
+TEST(LineEvaluateInPlace, StrongCouplingKeptStateGivesTheCopyingBitsThroughStepCuts) {
+  Scenario sc = test::MooredSemisubScenario(CouplingKind::kStcCondensed, 0.05, 25.0, 4.0, 14.0, 5.0);
+  sc.analysis.newton.max_iterations = 2;  // some steps fail and are cut
+  sc.analysis.newton.max_step_cuts = 6;
+  SerialRunner serial;
+  FloatingSystem skip(sc, &serial), copy(sc, &serial);
+  for (int i = 0; i < copy.num_lines(); ++i) copy.line(i).SetCopyStateInPrepareStep(true);
+  for (FloatingSystem* f : {&skip, &copy}) {
+    ASSERT_TRUE(f->SolveStatics().converged);
+    f->StartDynamics();
+  }
+  int cut_steps = 0, differing = 0;
+  for (int k = 0; k < 200; ++k) {
+    const CoupledStepReport a = skip.Step(0.05), b = copy.Step(0.05);
+    ASSERT_TRUE(a.ok && b.ok) << "step " << k;
+    EXPECT_EQ(a.newton_iterations, b.newton_iterations) << "step " << k;
+    cut_steps += a.result.cuts > 0 ? 1 : 0;
+    const RigidBodyState p = skip.hull_state(), q = copy.hull_state();
+    differing += Differing(p.position, q.position) + Differing(p.euler, q.euler) + Differing(p.velocity, q.velocity);
+    for (int i = 0; i < skip.num_lines(); ++i) {
+      const LineSolver &x = skip.line(i), &y = copy.line(i);
+      for (std::size_t j = 0; j < x.positions().size(); ++j)
+        differing += Differing(x.positions()[j], y.positions()[j]) + Differing(x.velocities()[j], y.velocities()[j]);
+      differing += Differing(x.top_force(), y.top_force());
+    }
+  }
+  EXPECT_EQ(differing, 0);
+  EXPECT_GT(cut_steps, 5) << "the run should retry steps after cuts";
+  std::printf("StC, 200 steps, %d with cuts, %d doubles differing\n", cut_steps, differing);
 }
 
 }  // namespace

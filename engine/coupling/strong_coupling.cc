@@ -1117,11 +1117,15 @@ double StrongCoupling::ReferenceForce() const {
 }
 
 void StrongCoupling::AcceptStep() {
+  // NewmarkIntegrator leaves the converged arrays (every line's segment of d and v, the last Evaluate's
+  // or RefineLine's) unchanged until the next step's PrepareStep passes them back as d_n: the lines'
+  // copies of them there are skipped (a StrongCoupling is built for each integrator; its constructor's
+  // EnableTopCoupling forgets any earlier state).
   for (int i : local_) {
     if (is_frame(i))
       frames_[i]->AcceptStep();
     else
-      lines_[i]->AcceptStep();
+      lines_[i]->AcceptStepKeepingState();
   }
   hull_->AcceptStep(h_.State(), t_);
   memo_valid_ = false;

@@ -472,7 +472,11 @@ void LineSolver::SymmetrizeTangent() {
   }
 }
 
-void LineSolver::AcceptStep() {
+void LineSolver::AcceptStep() { Accept(false); }
+
+void LineSolver::AcceptStepKeepingState() { Accept(true); }
+
+void LineSolver::Accept(bool state_kept) {
   const int nn = model_.num_nodes();
   // positions(), velocities(): the state of the last Evaluate, the accepted one (NewmarkSystem: its
   // arrays are unchanged until AcceptStep).
@@ -487,11 +491,13 @@ void LineSolver::AcceptStep() {
       v_[nn - 1] = top_v_;
     }
   }
-  // The accepted state is this solver's integrator's own (WkC, Initialize): PrepareStep may rely on it.
+  // The accepted state is this solver's integrator's own (WkC, Initialize), or a coupled system's that
+  // its driver keeps (AcceptStepKeepingState): PrepareStep may rely on it.
   const bool own = !top_coupled_ && eval_d_ != nullptr && eval_d_ == integrator_.d().data() &&
                    eval_v_ == integrator_.v().data();
-  accepted_d_ = own ? eval_d_ : nullptr;
-  accepted_v_ = own ? eval_v_ : nullptr;
+  const bool kept = own || (state_kept && eval_d_ != nullptr);
+  accepted_d_ = kept ? eval_d_ : nullptr;
+  accepted_v_ = kept ? eval_v_ : nullptr;
   eval_d_ = eval_v_ = nullptr;
   top_force_ = top_free_ ? connection_force_ : Vec3(-(in_[nn - 1] + g_[nn - 1]));
   anchor_force_ = -(in_[0] + g_[0]);

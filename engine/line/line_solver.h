@@ -90,6 +90,14 @@ class LineSolver final : public NewmarkSystem {
   }
   double ReferenceForce() const override { return reference_force_; }
   void AcceptStep() override;
+  // AcceptStep for a line inside a coupled system whose driver leaves the arrays of the last Evaluate
+  // unchanged until the next PrepareStep passes them back as d_last, v_last (StrongCoupling under
+  // NewmarkIntegrator, whose converged buffers become the next step's d_n, and stay so through a
+  // failed step and its retries): PrepareStep then skips its copies of them, as after this solver's
+  // own integrator (the same bits; tests/line_evaluate_inplace_test.cc). A new integrator's
+  // Initialize rewrites its buffers: the coupled system must be built anew, or call
+  // EnableTopCoupling, which forgets the kept state.
+  void AcceptStepKeepingState();
 
   // The last assembled tangent and its factorisation (for tests and diagnostics). factorization() is
   // the block Thomas LU, which factorises the tangent when UsesTwistedLu() is false (top-coupled kLu).
@@ -191,6 +199,7 @@ class LineSolver final : public NewmarkSystem {
   const double* eval_v_ = nullptr;
   // The arrays AcceptStep last copied into x_, v_ when they were integrator_'s own d_, v_ (else null):
   // PrepareStep then finds d_last, v_last in x_, v_ already.
+  void Accept(bool state_kept);
   const double* accepted_d_ = nullptr;
   const double* accepted_v_ = nullptr;
   bool copy_state_always_ = false;
