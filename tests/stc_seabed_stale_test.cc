@@ -5,15 +5,18 @@
 // grounded part, touchdown crossings, lifted-off nodes with a stored block and node counts around
 // the four-node scan's groups cover each path; both verdicts must occur often, or the test
 // would prove nothing.
+#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <random>
+#include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
 
 #include "engine/coupling/stc_seabed_stale.h"
+#include "engine/environment/airy_kernels.h"
 
 namespace fps::engine {
 namespace {
@@ -154,14 +157,29 @@ bool NormalsStale(const Line& L, std::vector<double>* fn) {
     off(2, 2) = 0.0;
     EXPECT_TRUE(off.isZero(0.0)) << "u " << u;
   }
-  return SeabedNormalsStale(L.sb, L.contact.data(), [&L](int j) { return L.band[j]; }, L.nu, L.d.data(), L.v.data(),
-                            L.w, L.eta, L.mass.data(), kzz.data(), L.nonzero.data(), L.end, fn->data());
+  std::vector<double> k_now(L.nu);
+  return SeabedNormalsStale(L.sb, L.contact.data(), L.band.data(), L.nu, L.d.data(), L.v.data(), L.w, L.eta,
+                            L.mass.data(), kzz.data(), L.end, fn->data(), k_now.data());
 }
 
 // The friction-free form (SeabedNormalsStale) on the friction-free random lines: the plain form's
 // verdict, and, when not stale, at every node below the seabed the normal force whose subtraction
-// from G_z gives EvaluateSeabedNode's G_z bit for bit (G_z from an arbitrary value and from -0.0).
-TEST(StcSeabedStale, FrictionFreeFormSameVerdictAndNormalForces) {
+// from G_z gives EvaluateSeabedNode's G_z bit for bit (G_z from an arbitrary value and from -0.0);
+// on every instruction set this machine has (SeabedNodesZZ's lanes or its scalar loop).
+class StcSeabedStaleIsa : public ::testing::TestWithParam<VectorIsa> {
+ protected:
+  void SetUp() override {
+    if (!VectorIsaSupported(GetParam())) GTEST_SKIP() << VectorIsaName(GetParam()) << " not supported here";
+    saved_ = ActiveVectorIsa();
+    ASSERT_TRUE(SetVectorIsa(GetParam()));
+  }
+  void TearDown() override {
+    if (VectorIsaSupported(GetParam())) SetVectorIsa(saved_);
+  }
+  VectorIsa saved_ = VectorIsa::kBaseline;
+};
+
+TEST_P(StcSeabedStaleIsa, FrictionFreeFormSameVerdictAndNormalForces) {
   Rng rng(20261215);
   int stale = 0, fresh = 0, pushed = 0, unpushed = 0;
   std::vector<double> fn;
@@ -193,6 +211,74 @@ TEST(StcSeabedStale, FrictionFreeFormSameVerdictAndNormalForces) {
   EXPECT_GT(pushed, 5000);
   EXPECT_GT(unpushed, 100);  // rising nodes whose damping cancels the spring (f_n <= 0)
 }
+
+// SeabedNodesZZ against SeabedNodeZZ node by node, bit for bit (k and f_n, their signs included):
+// random lines of 1-41 nodes (every tail length of the four-node groups) whose nodes sit above the
+// seabed, inside the touchdown band, beyond it, exactly on the seabed or the band's edge, with a
+// zero band (the sharp law), rising fast enough that the damping cancels the spring (f_n <= 0), or
+// at a NaN height or velocity.
+TEST_P(StcSeabedStaleIsa, NodesInLanesGiveTheNodeByNodeBits) {
+  Rng rng(20261216);
+  SeabedModel sb;
+  sb.z_m = -100.0;
+  const double wx = 1.0, wv = 0.5 / (0.25 * 0.01);
+  int counts[6] = {0, 0, 0, 0, 0, 0};  // above, in band, beyond band, f_n <= 0 below, NaN, forced
+  for (int trial = 0; trial < 20000; ++trial) {
+    const int nu = rng.Int(1, 42);
+    std::vector<double> contact(nu + 2), band(nu + 2), d(3 * nu), v(3 * nu), k(nu, -1.0), fn(nu, -1.0);
+    for (int j = 0; j < nu + 2; ++j) {
+      contact[j] = rng.Uniform(0.5, 5.0);
+      band[j] = rng.Int(0, 4) == 0 ? 0.0 : rng.Uniform(1e-3, 5e-3);
+    }
+    for (int u = 0; u < nu; ++u) {
+      const double b = band[u + 1];
+      double p = 0.0;
+      switch (rng.Int(0, 7)) {
+        case 0: p = -rng.Uniform(0.0, 1.0); break;
+        case 1: p = rng.Uniform(0.0, 1.0) * b; break;
+        case 2: p = b + rng.Uniform(0.0, 0.01); break;
+        case 3: p = 0.0; break;
+        case 4: p = b; break;
+        case 5: p = rng.Uniform(0.0, 0.01); break;
+        default: p = std::nan(""); break;
+      }
+      d[3 * u] = rng.Uniform(-50.0, 50.0);
+      d[3 * u + 1] = rng.Uniform(-50.0, 50.0);
+      d[3 * u + 2] = sb.z_m - p;
+      for (int c = 0; c < 3; ++c) v[3 * u + c] = rng.Uniform(-0.05, 0.05);
+      if (rng.Int(0, 4) == 0) v[3 * u + 2] = rng.Uniform(0.0, 0.2);  // rising: damping against the spring
+      if (rng.Int(0, 50) == 0) v[3 * u + 2] = std::nan("");
+    }
+    SeabedNodesZZ(sb, contact.data(), band.data(), d.data(), v.data(), nu, wx, wv, k.data(), fn.data());
+    for (int u = 0; u < nu; ++u) {
+      double f_ref = -1.0;
+      const double k_ref =
+          SeabedNodeZZ(sb, contact[u + 1], d[3 * u + 2], v[3 * u + 2], band[u + 1], wx, wv, &f_ref);
+      ASSERT_EQ(std::bit_cast<std::uint64_t>(k[u]), std::bit_cast<std::uint64_t>(k_ref))
+          << "trial " << trial << " u " << u << ": " << k[u] << " vs " << k_ref;
+      ASSERT_EQ(std::bit_cast<std::uint64_t>(fn[u]), std::bit_cast<std::uint64_t>(f_ref))
+          << "trial " << trial << " u " << u << ": " << fn[u] << " vs " << f_ref;
+      const double p = sb.z_m - d[3 * u + 2];
+      if (std::isnan(p) || std::isnan(v[3 * u + 2]))
+        ++counts[4];
+      else if (!(p > 0.0))
+        ++counts[0];
+      else if (!(f_ref > 0.0))
+        ++counts[3];
+      else
+        ++counts[p < band[u + 1] ? 1 : 2], ++counts[5];
+    }
+  }
+  std::printf("%s: above %d, in the band %d, beyond it %d, below without force %d, NaN %d\n",
+              VectorIsaName(ActiveVectorIsa()), counts[0], counts[1], counts[2], counts[3], counts[4]);
+  for (int c = 0; c < 5; ++c) EXPECT_GT(counts[c], 1000) << "case " << c;
+}
+
+INSTANTIATE_TEST_SUITE_P(EveryIsa, StcSeabedStaleIsa,
+                         ::testing::Values(VectorIsa::kBaseline, VectorIsa::kAvx2, VectorIsa::kAvx512),
+                         [](const ::testing::TestParamInfo<VectorIsa>& i) {
+                           return std::string(VectorIsaName(i.param));
+                         });
 
 // A line with no stored block and every node suspended is never stale; one node dipping below,
 // at any position (inside a group of four or in the tail), makes it stale when its block exceeds

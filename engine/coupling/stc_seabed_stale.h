@@ -110,54 +110,41 @@ template <class Band>
 // took ~200 instructions a grounded node (EvaluateSeabedNode's call, its zeroed g and K, nine
 // differences) and the line's Evaluate then formed the same f_n again: 6.9 % of all instructions of a
 // 30 s StC-condensed case study.
-// A node's friction-free seabed terms at height z, vertical velocity vz: returns its block's zz
-// entry as EvaluateSeabedNode forms it (0.0 + SeabedNormalTangentZZ where f_n > 0, else 0.0) and
-// sets *fn to the normal force it subtracts from G_z (+0.0 where none).
-[[gnu::always_inline]] inline double SeabedNodeZZ(const SeabedModel& sb, double contact_m2, double z, double vz,
-                                                  double band_m, double wx, double wv, double* fn) {
-  const double penetration = sb.z_m - z;
-  double k = 0.0, f = 0.0;
-  if (penetration > 0.0) {
-    const SeabedNormal law = SeabedNormalLaw(sb, contact_m2, penetration, vz, band_m);
-    if (law.fn > 0.0) {
-      f = law.fn;
-      k = 0.0 + SeabedNormalTangentZZ(law, wx, wv);
-    }
-  }
-  *fn = f;
-  return k;
-}
 
 // SeabedNormalsVisit: every stale node u is handed to on_stale(u, K_zz now), which returns true to
 // stop; fn is complete when no call stops the scan. SeabedNormalsStale stops at the first.
-template <class Band, class OnStale>
-[[gnu::always_inline]] inline bool SeabedNormalsVisit(const SeabedModel& sb, const double* contact, Band&& band, int nu,
-                                                      const double* d, const double* v, const TangentWeights& w,
-                                                      double eta, const double* mass, const double* kzz,
-                                                      const std::uint8_t* nonzero, int end, double* fn,
+// band: per line node j (LineSolver::seabed_bands_m). k_now: scratch of nu doubles.
+// The nodes [0, end) that may hold a block are formed first, four to a vector (SeabedNodesZZ,
+// seabed_law.h: SeabedNodeZZ's bits), then judged in order: |K_zz − kzz[u]| over the limit, which
+// off the seabed (K_zz = +0.0) is |kzz[u]| over it, zero where no block is stored (session 29,
+// docs/performance.md §44: the test's own instructions 723 M → see there, over 30 s of the case
+// study). The suspended nodes [end, nu) are scanned four z tests to a branch as before.
+template <class OnStale>
+[[gnu::always_inline]] inline bool SeabedNormalsVisit(const SeabedModel& sb, const double* contact, const double* band,
+                                                      int nu, const double* d, const double* v,
+                                                      const TangentWeights& w, double eta, const double* mass,
+                                                      const double* kzz, int end, double* fn, double* k_now,
                                                       OnStale&& on_stale) {
   if (!sb.enabled) return false;
   const double z_b = sb.z_m;
   const double eta_wm = eta * w.mass;
   const double wx = w.force_x, wv = w.force_v;
   bool any = false;
-  // Node u, below the seabed: its f_n into fn[u]; stale when |K_zz − kzz[u]| is over the limit;
-  // true: stop.
+  const int scan_end = end;  // on_stale may grow the caller's end: the scan's split stays
+  SeabedNodesZZ(sb, contact, band, d, v, scan_end, wx, wv, k_now, fn);
+  for (int u = 0; u < scan_end; ++u) {
+    if (!(std::abs(k_now[u] - kzz[u]) > eta_wm * mass[u])) continue;
+    any = true;
+    if (on_stale(u, k_now[u])) return true;
+  }
+  // Node u, below the seabed: its f_n into fn[u]; stale when |K_zz − kzz[u]| (kzz[u] = 0 here) is
+  // over the limit; true: stop.
   auto below = [&](int u) __attribute__((always_inline)) {
-    const double k = SeabedNodeZZ(sb, contact[u + 1], d[3 * u + 2], v[3 * u + 2], band(u + 1), wx, wv, fn + u);
+    const double k = SeabedNodeZZ(sb, contact[u + 1], d[3 * u + 2], v[3 * u + 2], band[u + 1], wx, wv, fn + u);
     if (!(std::abs(k - kzz[u]) > eta_wm * mass[u])) return false;
     any = true;
     return static_cast<bool>(on_stale(u, k));
   };
-  const int scan_end = end;  // on_stale may grow the caller's end: the scan's split stays
-  for (int u = 0; u < scan_end; ++u) {
-    if (d[3 * u + 2] < z_b) {
-      if (below(u)) return true;
-    } else if (nonzero[u] && std::abs(kzz[u]) > eta_wm * mass[u]) {  // off the seabed now: K = 0
-      any = true;
-      if (on_stale(u, 0.0)) return true;
-    }
-  }
   int u = scan_end;
   for (; u + 4 <= nu; u += 4) {
     const double* const z = d + 3 * u + 2;
@@ -170,12 +157,11 @@ template <class Band, class OnStale>
   return any;
 }
 
-template <class Band>
-[[gnu::always_inline]] inline bool SeabedNormalsStale(const SeabedModel& sb, const double* contact, Band&& band, int nu,
-                                                      const double* d, const double* v, const TangentWeights& w,
-                                                      double eta, const double* mass, const double* kzz,
-                                                      const std::uint8_t* nonzero, int end, double* fn) {
-  return SeabedNormalsVisit(sb, contact, band, nu, d, v, w, eta, mass, kzz, nonzero, end, fn,
+[[gnu::always_inline]] inline bool SeabedNormalsStale(const SeabedModel& sb, const double* contact, const double* band,
+                                                      int nu, const double* d, const double* v,
+                                                      const TangentWeights& w, double eta, const double* mass,
+                                                      const double* kzz, int end, double* fn, double* k_now) {
+  return SeabedNormalsVisit(sb, contact, band, nu, d, v, w, eta, mass, kzz, end, fn, k_now,
                             [](int, double) { return true; });
 }
 

@@ -112,6 +112,7 @@ StrongCoupling::StrongCoupling(std::vector<LineSolver*> lines, std::vector<Vec3>
   seabed_kt_end_.assign(n, 0);
   seabed_kzz_.resize(n);
   seabed_fn_.resize(n);
+  seabed_know_.resize(n);
   node_mass_.resize(n);
   refreshed_.assign(n, 0);
   line_blocks_.assign(n, 0);
@@ -131,6 +132,7 @@ StrongCoupling::StrongCoupling(std::vector<LineSolver*> lines, std::vector<Vec3>
     seabed_kt_nonzero_[i].assign(nu, 0);
     seabed_kzz_[i].assign(nu, 0.0);
     seabed_fn_[i].assign(nu, 0.0);
+    seabed_know_[i].assign(nu, 0.0);
     node_mass_[i].assign(nu, 0.0);
     for (int u = 0; u < nu; ++u) {
       const int j = u + 1;
@@ -629,8 +631,8 @@ int StrongCoupling::RefreshSeabedBlocks(int i, const double* d, const double* v,
   };
   if (sb.friction_coefficient <= 0.0) {
     *normals = true;
-    SeabedNormalsVisit(sb, contact, band, nu, d, v, w_last_, eta, node_mass_[i].data(), kzz, nonzero,
-                       seabed_kt_end_[i], seabed_fn_[i].data(), [&](int u, double k) {
+    SeabedNormalsVisit(sb, contact, L.seabed_bands_m(), nu, d, v, w_last_, eta, node_mass_[i].data(), kzz,
+                       seabed_kt_end_[i], seabed_fn_[i].data(), seabed_know_[i].data(), [&](int u, double k) {
                          Mat3 K = Mat3::Zero();
                          K(2, 2) = k;
                          renew(u, K);
@@ -871,8 +873,9 @@ bool StrongCoupling::SeabedTangentStale(int i, const double* d, const double* v,
   const bool frictionless = sb.friction_coefficient <= 0.0;
   if (!store) {
     if (frictionless)
-      return SeabedNormalsStale(sb, contact, band, nu, d, v, w, options_.seabed_tangent_refresh, node_mass_[i].data(),
-                                seabed_kzz_[i].data(), nonzero, seabed_kt_end_[i], seabed_fn_[i].data());
+      return SeabedNormalsStale(sb, contact, L.seabed_bands_m(), nu, d, v, w, options_.seabed_tangent_refresh,
+                                node_mass_[i].data(), seabed_kzz_[i].data(), seabed_kt_end_[i], seabed_fn_[i].data(),
+                                seabed_know_[i].data());
     return SeabedBlocksStale(sb, contact, band, nu, d, v, w, options_.seabed_tangent_refresh, node_mass_[i].data(), kt,
                              nonzero, seabed_kt_end_[i]);
   }

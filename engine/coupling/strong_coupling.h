@@ -365,8 +365,9 @@ class StrongCoupling final : public NewmarkSystem {
   std::vector<int> seabed_kt_end_;  // per line: 1 + the last u with seabed_kt_nonzero_ (0: none)
   // Friction-free seabed: per line, the zz entries of seabed_kt_ (its only nonzero ones there), and
   // the normal forces of its nodes below the seabed from the last test that found it not stale
-  // (SeabedNormalsStale), for its EvaluateWithSeabedNormals.
-  std::vector<std::vector<double>> seabed_kzz_, seabed_fn_;
+  // (SeabedNormalsStale), for its EvaluateWithSeabedNormals; seabed_know_ the test's scratch (the
+  // nodes' K_zz now).
+  std::vector<std::vector<double>> seabed_kzz_, seabed_fn_, seabed_know_;
   std::vector<std::vector<double>> node_mass_;
   TangentWeights w_last_;
   bool have_w_last_ = false;

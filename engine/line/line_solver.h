@@ -42,6 +42,7 @@ class LineSolver final : public NewmarkSystem {
   // The constructor applies the model's value; outside the time loop (it sizes a per-node array).
   void SetSeabedSmoothing(double fraction);
   double seabed_band_m(int node) const { return seabed_band_m_[node]; }
+  const double* seabed_bands_m() const { return seabed_band_m_.data(); }  // per node
 
   // Places the nodes (anchor first, top last); velocities zero.
   void SetPositions(const std::vector<Vec3>& x);

@@ -38,4 +38,30 @@ struct SeabedNormal {
   return force_x * n.dfn_dp - force_v * n.dfn_dvz;
 }
 
+// A node's friction-free seabed terms at height z, vertical velocity vz: returns its block's zz
+// entry as EvaluateSeabedNode forms it (0.0 + SeabedNormalTangentZZ where f_n > 0, else 0.0) and
+// sets *fn to the normal force it subtracts from G_z (+0.0 where none).
+[[gnu::always_inline]] inline double SeabedNodeZZ(const SeabedModel& sb, double contact_m2, double z, double vz,
+                                                  double band_m, double wx, double wv, double* fn) {
+  const double penetration = sb.z_m - z;
+  double k = 0.0, f = 0.0;
+  if (penetration > 0.0) {
+    const SeabedNormal law = SeabedNormalLaw(sb, contact_m2, penetration, vz, band_m);
+    if (law.fn > 0.0) {
+      f = law.fn;
+      k = 0.0 + SeabedNormalTangentZZ(law, wx, wv);
+    }
+  }
+  *fn = f;
+  return k;
+}
+
+// Over the unknown nodes u in [0, n) of a line (line node j = u + 1; contact_m2 and band_m indexed
+// by j): k[u] and fn[u] as SeabedNodeZZ gives them for the height d[3u + 2] and vertical velocity
+// v[3u + 2] (+0.0 both off the seabed, or NaN heights). The same bits on every instruction set
+// (ActiveVectorIsa: AVX2 lanes, four nodes at a time, both branches of the touchdown band formed and
+// blended, each lane in SeabedNodeZZ's operations; seabed_lanes.cc, tests/stc_seabed_stale_test.cc).
+void SeabedNodesZZ(const SeabedModel& sb, const double* contact_m2, const double* band_m, const double* d,
+                   const double* v, int n, double wx, double wv, double* k, double* fn);
+
 }  // namespace fps::engine
