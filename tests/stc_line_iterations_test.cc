@@ -30,9 +30,10 @@ namespace {
 // scenarios/case_study/semisub_63.yaml), under which a step's first correction often leaves only some
 // lines' residual rows above the tolerance.
 constexpr double kDt_s = 0.05;
-Scenario NestCase(int line_iterations) {
+Scenario NestCase(int line_iterations, bool node_blocks = true) {
   Scenario sc = test::MooredSemisubScenario(CouplingKind::kStcCondensed, kDt_s, 25.0, 4.0, 14.0, 5.0);
   sc.analysis.coupling.line_iterations = line_iterations;
+  sc.analysis.coupling.seabed_refresh_nodes = node_blocks;  // StcOptions::seabed_refresh_nodes
   NewtonSpec& n = sc.analysis.newton;
   n.convergence_test = NewtonConvergenceTest::kContractionEstimate;
   n.residual_tolerance = 1e-4;  // (the case study's, see above)
@@ -89,30 +90,23 @@ constexpr int kSteps = 300;  // 15 s: the ramp and 10 s of waves
 // Same root, fewer whole-system iterations. Each run's state is within the Newton tolerance (1e-6 m
 // on the estimated error) of the step's root, so the CG and the Euler angles [rad] of the two runs
 // agree to 10× that (the bound of the other Newton-matrix options, tests/coupling_options_test.cc and
-// tests/stc_seabed_refresh_test.cc). The top tensions agree to the sum of what the two tests admit:
-// the force that 10× the displacement tolerance stretches the stiffest element by (max EA/L0 ×
-// 1e-5 m), and, for each of the two runs, the line's nodal residuals the residual test leaves, each
-// up to residual_tolerance × the reference force, which the top's reaction balances (n nodes × that:
-// 31 × 3.25 N here). The second term is the one that acts with the default node-block seabed refresh,
-// whose old element tangents end their iterations just below the residual tolerance
-// (tests/stc_root_distance_test.cc: its distance from a tight run shrinks with the residual
-// tolerance, docs/performance.md §44). Differences at the Newton tolerances' level, not the physics'.
-TEST(StcLineIterations, SameSolutionInFewerSystemIterations) {
+// tests/stc_seabed_refresh_test.cc). The top tensions: see the two tests below.
+void ExpectSameSolutionInFewerSystemIterations(bool node_blocks) {
   SerialRunner serial;
-  const Series off = March(NestCase(0), &serial, kSteps);
-  const Series on = March(NestCase(2), &serial, kSteps);
+  const Series off = March(NestCase(0, node_blocks), &serial, kSteps);
+  const Series on = March(NestCase(2, node_blocks), &serial, kSteps);
   ASSERT_EQ(off.state.size(), on.state.size());
   const auto [pos, ten, ten_max] = test::MaxPoseTensionDifference(off.state, on.state, kSteps);
   constexpr double kSameRoot_m = 1e-5;  // 10× the displacement tolerance (see above)
+  const double displacement_N = off.max_axial_stiffness_N_m * kSameRoot_m;
   const double residual_N =  // one node's residual the residual test admits
       NestCase(0).analysis.newton.residual_tolerance * std::max(off.max_reference_force_N, on.max_reference_force_N);
-  const double same_tension_N =
-      off.max_axial_stiffness_N_m * kSameRoot_m + 2.0 * off.max_line_nodes * residual_N;  // (see above)
-  std::printf("line iterations off vs on, %d steps: system iterations %ld vs %ld, system evaluations %ld vs %ld; "
-              "%ld line refinements (%ld line corrections); max CG/angle difference "
+  const double same_tension_N = node_blocks ? displacement_N + 2.0 * off.max_line_nodes * residual_N : displacement_N;
+  std::printf("seabed_refresh %s, line iterations off vs on, %d steps: system iterations %ld vs %ld, system "
+              "evaluations %ld vs %ld; %ld line refinements (%ld line corrections); max CG/angle difference "
               "%.3e, max top-tension difference %.3e N (bound %.3e N) of %.3e N\n",
-              kSteps, off.iterations, on.iterations, off.evaluations, on.evaluations, on.nested_lines,
-              on.nested_corrections, pos, ten, same_tension_N, ten_max);
+              node_blocks ? "nodes" : "line", kSteps, off.iterations, on.iterations, off.evaluations, on.evaluations,
+              on.nested_lines, on.nested_corrections, pos, ten, same_tension_N, ten_max);
   // The same four forces summed in another grouping: round-off only (a few ulps of the sum); a
   // nested line whose reaction change the hull's rows missed would leave that change here.
   constexpr double kSameReactions = 1e-13;
@@ -125,6 +119,19 @@ TEST(StcLineIterations, SameSolutionInFewerSystemIterations) {
   EXPECT_GT(on.nested_lines, 0) << "the case must exercise the nesting";
   EXPECT_LT(on.iterations, off.iterations);
   EXPECT_LT(on.evaluations, off.evaluations);
+}
+
+// With whole line tangents (seabed_refresh: line): the top tensions agree to the force that 10× the
+// displacement tolerance stretches the stiffest element by (max EA/L0 × 1e-5 m).
+TEST(StcLineIterations, SameSolutionInFewerSystemIterations) { ExpectSameSolutionInFewerSystemIterations(false); }
+
+// With node blocks (the default): the old element tangents end their iterations just below the
+// residual tolerance (tests/stc_root_distance_test.cc: the distance from a tight run shrinks with the
+// residual tolerance, docs/performance.md §44), so the bound adds, for each of the two runs, the
+// line's nodal residuals the residual test leaves, each up to residual_tolerance × the reference
+// force, which the top's reaction balances (n nodes × that: 31 × 3.25 N here).
+TEST(StcLineIterations, SameSolutionInFewerSystemIterationsWithNodeBlocks) {
+  ExpectSameSolutionInFewerSystemIterations(true);
 }
 
 // Each line's nesting depends on its own rows, the hull's update is summed in line order: the same
